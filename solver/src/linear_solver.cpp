@@ -8,7 +8,7 @@
 #include <amgcl/adapter/crs_tuple.hpp>
 #include <amgcl/amg.hpp>
 #include <amgcl/backend/builtin.hpp>
-#include <amgcl/coarsening/smoothed_aggregation.hpp>
+#include <amgcl/coarsening/ruge_stuben.hpp>
 #include <amgcl/make_solver.hpp>
 #include <amgcl/relaxation/spai0.hpp>
 #include <amgcl/solver/cg.hpp>
@@ -91,8 +91,12 @@ class Cholmod final : public LinearSolver {
 };
 
 #ifdef MPS_HAVE_AMGCL
-// CG preconditioned by smoothed-aggregation algebraic multigrid (AMGCL, Demidov 2019): an
-// iteration count that hardly grows with N, where Jacobi-CG needs O(sqrt N) in 2D. The PPE matrix
+// CG preconditioned by classical (Ruge-Stueben) algebraic multigrid with the SPAI-0 smoother
+// (AMGCL, Demidov 2019): an iteration count that hardly grows with N, where Jacobi-CG needs
+// O(sqrt N) in 2D. Measured on a PPE of the 24,900-particle dam-break benchmark (27.4 entries a
+// row, tolerance 1e-8, one thread, AMGCL's runtime interface): Ruge-Stueben + SPAI-0 took 6
+// iterations, a 26 ms setup and a 26 ms solve, against 10, 83 ms and 38 ms for smoothed
+// aggregation + SPAI-0 (Gauss-Seidel smoothing was no faster and is serial below 4 threads). The PPE matrix
 // is symmetric, so its column-major arrays are also its compressed rows, and CG runs on them in
 // place. The hierarchy is kept from solve to solve while the system keeps its size (the
 // simulation assembles every particle, see PpeRows): the PPE of the next step differs little,
@@ -104,9 +108,9 @@ class Cholmod final : public LinearSolver {
 class AmgConjugateGradient final : public LinearSolver {
   using Backend = amgcl::backend::builtin<double, int, int>;
   using Matrix = Backend::matrix;  // amgcl::backend::crs<double, int, int>
-  using Solver = amgcl::make_solver<amgcl::amg<Backend, amgcl::coarsening::smoothed_aggregation, amgcl::relaxation::spai0>,
+  using Solver = amgcl::make_solver<amgcl::amg<Backend, amgcl::coarsening::ruge_stuben, amgcl::relaxation::spai0>,
                                     amgcl::solver::cg<Backend>>;
-  // Measured on the dam break (benchmarks, issue #8): fresh hierarchies need 7-13 iterations;
+  // Measured on the dam break (benchmarks, issue #8): fresh hierarchies need 6-13 iterations;
   // a kept one adds about one iteration per few steps. Rebuilding once the count exceeds 1.5 x
   // the fresh one (plus one) keeps the extra iterations below the setup they save.
   static constexpr double kRebuildGrowth = 1.5;

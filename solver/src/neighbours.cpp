@@ -24,7 +24,11 @@ void build_neighbour_list(std::span<const Vec2> positions, double radius, Neighb
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);
   }
-  const double inv = 1.0 / radius;
+  // Cells of half the radius, searched two cells out (5 x 5): the candidates cover (5/2)^2 = 6.25
+  // radii squared instead of the 9 of 3 x 3 cells of the full radius, about 30 % fewer distance
+  // tests for the same pairs.
+  constexpr Index kReach = 2;
+  const double inv = kReach / radius;
   const auto cells_along = [&](double extent) {
     const double c = std::floor(extent * inv) + 1.0;
     if (c > 1e7) throw Error("neighbour search: domain spans more than 1e7 cells");
@@ -50,7 +54,7 @@ void build_neighbour_list(std::span<const Vec2> positions, double radius, Neighb
     for (Index i = 0; i < n; ++i) sorted[fill[cell_of[i]]++] = i;
   }
 
-  // Positions in cell order, so the candidates of a row of three cells are one contiguous run.
+  // Positions in cell order, so the candidates of a row of five cells are one contiguous run.
   std::vector<Vec2>& cell_position = out.scratch_position;
   cell_position.resize(n);
   for (Index k = 0; k < n; ++k) cell_position[k] = positions[sorted[k]];
@@ -62,9 +66,9 @@ void build_neighbour_list(std::span<const Vec2> positions, double radius, Neighb
     const Index cx = c % nx, cy = c / nx;
     const Vec2 xi = positions[i];
     Index count = 0;
-    for (Index by = std::max<Index>(0, cy - 1); by <= std::min(ny - 1, cy + 1); ++by) {
-      const Index k0 = cell_start[by * nx + std::max<Index>(0, cx - 1)];
-      const Index k1 = cell_start[by * nx + std::min(nx - 1, cx + 1) + 1];
+    for (Index by = std::max<Index>(0, cy - kReach); by <= std::min(ny - 1, cy + kReach); ++by) {
+      const Index k0 = cell_start[by * nx + std::max<Index>(0, cx - kReach)];
+      const Index k1 = cell_start[by * nx + std::min(nx - 1, cx + kReach) + 1];
       for (Index k = k0; k < k1; ++k) {
         const Index j = sorted[k];
         dst[count] = j;
@@ -77,14 +81,14 @@ void build_neighbour_list(std::span<const Vec2> positions, double radius, Neighb
   // One distance pass over contiguous blocks of particles, one block per thread. Each thread
   // appends the sorted pairs of its particles to its own buffer (thread 0 to `index` itself, so
   // one thread copies nothing); once every count is known the buffers are copied into place.
-  // The pairs need about 4 bytes each and no slot of the 3 x 3 cells' candidate count (about
-  // three times the pair count), which the memory target of issue #8 could not afford.
+  // The pairs need about 4 bytes each and no slot of the 5 x 5 cells' candidate count (about
+  // twice the pair count), which the memory target of issue #8 could not afford.
   const auto candidates = [&](Index i) {
     const Index c = cell_of[i];
     const Index cx = c % nx, cy = c / nx;
     Index count = 0;
-    for (Index by = std::max<Index>(0, cy - 1); by <= std::min(ny - 1, cy + 1); ++by) {
-      const Index b0 = by * nx + std::max<Index>(0, cx - 1), b1 = by * nx + std::min(nx - 1, cx + 1);
+    for (Index by = std::max<Index>(0, cy - kReach); by <= std::min(ny - 1, cy + kReach); ++by) {
+      const Index b0 = by * nx + std::max<Index>(0, cx - kReach), b1 = by * nx + std::min(nx - 1, cx + kReach);
       count += cell_start[b1 + 1] - cell_start[b0];
     }
     return count;

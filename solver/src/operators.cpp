@@ -6,6 +6,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "parallel.hpp"
+
 namespace mps {
 
 OperatorSupport make_support(KernelType type, double re, double l0, std::span<const Vec2> position,
@@ -20,11 +22,57 @@ OperatorSupport make_support(KernelType type, double re, double l0, std::span<co
   return s;
 }
 
+void build_kernel_pairs(const Kernel& kernel, const Kernel* inner, std::span<const Vec2> position, const NeighbourList& list,
+                        KernelPairs& out) {
+  const Index n = list.particles();
+  const double re2 = kernel.radius() * kernel.radius();
+  if (inner && (inner->type() != kernel.type() || inner->radius() > kernel.radius()))
+    throw Error("build_kernel_pairs: the inner kernel must be of the same type and no wider");
+  out.radius = kernel.radius();
+  out.inner_radius = inner ? inner->radius() : 0.0;
+  out.offset.resize(static_cast<std::size_t>(n) + 1);
+  out.offset[0] = 0;
+  // Count, then fill: both passes are parallel over particles and the table is the same for
+  // every thread count.
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    const Vec2 xi = position[i];
+    Index count = 0;
+    for (const Index j : list.of(i)) count += static_cast<Index>((position[j] - xi).squaredNorm() < re2);
+    out.offset[i + 1] = count;
+  }
+  for (Index i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
+  const auto pairs = static_cast<std::size_t>(out.offset[n]);
+  detail::resize_with_headroom(out.index, pairs);
+  detail::resize_with_headroom(out.weight, pairs);
+  if (inner) detail::resize_with_headroom(out.inner_weight, pairs);
+  else out.inner_weight.clear();
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    const Vec2 xi = position[i];
+    Index k = out.offset[i];
+    for (const Index j : list.of(i)) {
+      const double r2 = (position[j] - xi).squaredNorm();
+      if (r2 >= re2) continue;
+      const double r = std::sqrt(r2);
+      out.index[k] = j;
+      out.weight[k] = kernel(r);  // a w of 0 is kept; the visits skip it, as without the table
+      if (inner) out.inner_weight[k] = (*inner)(r);
+      ++k;
+    }
+  }
+}
+
 double number_density_at(const OperatorSupport& s, Index i) {
   const Vec2 xi = s.position[i];
   double n = 0.0;
+  if (const double* w = s.cached_weights(i)) {
+    const std::size_t count = s.pairs->of(i).size();
+    for (std::size_t k = 0; k < count; ++k) n += w[k];
+    return n;
+  }
   const double re2 = s.kernel.radius() * s.kernel.radius();
-  for (const Index j : s.neighbours->of(i)) {
+  for (const Index j : s.candidates(i)) {
     const double r2 = (s.position[j] - xi).squaredNorm();
     if (r2 < re2) n += s.kernel(std::sqrt(r2));
   }

@@ -34,8 +34,9 @@ bool segments_cross(const Vec2& p0, const Vec2& p1, const Vec2& q0, const Vec2& 
 }
 
 OperatorSupport support_of(const Kernel& kernel, const LatticeReference& ref, std::span<const Vec2> x,
-                           const NeighbourList& list, std::span<const char> skip) {
+                           const NeighbourList& list, std::span<const char> skip, const KernelPairs* pairs = nullptr) {
   OperatorSupport s;
+  s.pairs = pairs;
   s.position = x;
   s.neighbours = &list;
   s.kernel = kernel;
@@ -134,6 +135,7 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   // The initial number density and free surface, so that fields exist before the first step.
   build_neighbours(particles_.position);
   compute_wall_references();
+  tabulate_pairs();
   detect_free_surface();
 }
 
@@ -210,6 +212,7 @@ void Simulation::restore(const SimulationState& s) {
   zeros_.assign(n, 0.0);
   update_skip();
   build_neighbours(particles_.position);
+  tabulate_pairs();
   detect_free_surface();
 }
 
@@ -225,6 +228,16 @@ double Simulation::next_dt() const {
 }
 
 void Simulation::build_neighbours(std::span<const Vec2> x) { build_neighbour_list(x, constants_.list_radius, neighbours_); }
+
+// The pairs within the largest operator radius at the current positions, with that radius's
+// weights: what every operator after the prediction reads (they all see x*).
+void Simulation::tabulate_pairs() {
+  const Numerics& num = scene_.numerics;
+  const double re = std::max({num.re_gradient, num.re_laplacian});
+  const Kernel outer(num.kernel, std::max(re, num.re_density) * num.l0);
+  const Kernel density(num.kernel, num.re_density * num.l0);  // the number density's, usually the smaller
+  build_kernel_pairs(outer, density.radius() <= outer.radius() ? &density : nullptr, particles_.position, neighbours_, pairs_);
+}
 
 // Prediction: u* = u + dt (nu lap u + g) for fluid particles (seed eq. 2 without pressure),
 // x* = x + dt u*. Walls keep their (zero) velocity: no-slip in the viscous term.
@@ -363,7 +376,7 @@ void Simulation::detect_free_surface() {
   const Numerics& num = scene_.numerics;
   n_star_.resize(n);
   const OperatorSupport dens = support_of(Kernel(num.kernel, num.re_density * num.l0), constants_.density_ref,
-                                          particles_.position, neighbours_, {});
+                                          particles_.position, neighbours_, {}, &pairs_);
   mps::number_density(dens, n_star_);
   free_surface_.assign(n, 0);
   unknown_.assign(n, 0);
@@ -371,7 +384,7 @@ void Simulation::detect_free_surface() {
   const double n0 = constants_.density_ref.n0;
   const double flat_wall = num.walls == WallTreatment::one_row ? constants_.wall_density_ref : n0;
   const Kernel lap_kernel(num.kernel, num.re_laplacian * num.l0);
-  const OperatorSupport lap_support = support_of(lap_kernel, constants_.laplacian_ref, particles_.position, neighbours_, {});
+  const OperatorSupport lap_support = support_of(lap_kernel, constants_.laplacian_ref, particles_.position, neighbours_, {}, &pairs_);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     const Kind k = particles_.kind[i];
@@ -388,7 +401,7 @@ void Simulation::detect_free_surface() {
     if (k == Kind::wall && num.wall_function) {
       in_ppe = false;  // f(i) = 0 unless a fluid particle is within the Laplacian radius
       const Vec2 xi = particles_.position[i];
-      for (const Index j : neighbours_.of(i)) {
+      for (const Index j : lap_support.candidates(i)) {
         if (particles_.kind[j] == Kind::fluid && (particles_.position[j] - xi).norm() < lap_kernel.radius()) {
           in_ppe = true;
           break;
@@ -406,7 +419,7 @@ void Simulation::solve_pressure(double dt) {
   auto t0 = Clock::now();
   source_values_.assign(n, 0.0);
   const OperatorSupport grad = support_of(Kernel(num.kernel, num.re_gradient * num.l0), constants_.gradient_ref,
-                                          particles_.position, neighbours_, skip_);
+                                          particles_.position, neighbours_, skip_, &pairs_);
   const bool need_div = source_->needs_divergence();
   const double rho = scene_.fluid.density;
 #pragma omp parallel for schedule(static)
@@ -422,7 +435,7 @@ void Simulation::solve_pressure(double dt) {
     source_values_[i] = source_->value(in);
   }
   const OperatorSupport lap = support_of(Kernel(num.kernel, num.re_laplacian * num.l0), constants_.laplacian_ref,
-                                         particles_.position, neighbours_, skip_);
+                                         particles_.position, neighbours_, skip_, &pairs_);
   // Every particle has a row (the others decoupled, p = 0), so the system keeps its size from
   // step to step and a solver may keep its preconditioner (PpeRows).
   assemble_ppe(*laplacian_, lap, unknown_, source_values_, zeros_, ppe_, PpeRows::every_particle);
@@ -507,7 +520,7 @@ void Simulation::correct(double dt) {
   const Index n = particles_.size();
   const Numerics& num = scene_.numerics;
   const OperatorSupport grad = support_of(Kernel(num.kernel, num.re_gradient * num.l0), constants_.gradient_ref,
-                                          particles_.position, neighbours_, skip_);
+                                          particles_.position, neighbours_, skip_, &pairs_);
   const double scale = dt / scene_.fluid.density;
   std::vector<Vec2>& du = velocity_change_;
   du.assign(n, Vec2::Zero());
@@ -632,6 +645,7 @@ const StepReport& Simulation::step() {
   last_.times.neighbour_search += seconds_since(t0);
 
   t0 = Clock::now();
+  tabulate_pairs();
   detect_free_surface();
   last_.times.density_surface += seconds_since(t0);
 

@@ -169,6 +169,72 @@ INSTANTIATE_TEST_SUITE_P(Kernels, CorrectedOnPerturbedSets,
                          ::testing::Values(Variant{mps::KernelType::wendland, 2.1}, Variant{mps::KernelType::wendland, 3.1},
                                            Variant{mps::KernelType::standard, 3.1}, Variant{mps::KernelType::standard, 4.0}));
 
+// Issue #8: the operators reading a table of pairs and weights (KernelPairs, built once a step
+// at x*) give bit for bit what they give from the neighbour list, for every scheme, both kernels,
+// a list with a skin beyond r_e, skipped (dummy) neighbours, and the number density on the
+// table's inner radius.
+class EveryScheme : public ::testing::TestWithParam<Variant> {};
+
+TEST_P(EveryScheme, ReadsTheSameFromTheTableOfPairs) {
+  const Variant v = GetParam();
+  const double l0 = 0.01, re = v.re * l0, re_density = 0.8 * re;
+  PerturbedLattice L(7, l0, re + 0.4 * l0, 0.2, 777u);  // list radius with the prediction's skin
+  const mps::Index n = static_cast<mps::Index>(L.x.size());
+  std::vector<char> skip(n, 0);
+  for (mps::Index i = 0; i < n; i += 7) skip[i] = 1;
+  const mps::Kernel kernel(v.kernel, re), inner(v.kernel, re_density);
+  mps::KernelPairs table;
+  mps::build_kernel_pairs(kernel, &inner, L.x, L.list, table);
+  auto plain = mps::make_support(v.kernel, re, l0, L.x, L.list, skip);
+  auto cached = plain;
+  cached.pairs = &table;
+  ASSERT_NE(cached.cached_weights(L.centre), nullptr);
+  std::vector<double> phi(n);
+  std::vector<mps::Vec2> u(n);
+  for (mps::Index i = 0; i < n; ++i) {
+    phi[i] = std::sin(40.0 * L.x[i].x()) + L.x[i].y() * L.x[i].y();
+    u[i] = {std::cos(30.0 * L.x[i].y()), L.x[i].x() * L.x[i].y()};
+  }
+  for (const std::string& name : mps::gradient_scheme_names()) {
+    const auto g = mps::make_gradient_scheme(name);
+    for (mps::Index i = 0; i < n; ++i) {
+      ASSERT_EQ(g->gradient(plain, i, phi), g->gradient(cached, i, phi)) << name << " at " << i;
+      ASSERT_EQ(g->divergence(plain, i, u), g->divergence(cached, i, u)) << name << " at " << i;
+    }
+  }
+  for (const std::string& name : mps::laplacian_scheme_names()) {
+    const auto lap = mps::make_laplacian_scheme(name);
+    mps::LaplacianScheme::Coefficients a, b;
+    for (mps::Index i = 0; i < n; ++i) {
+      lap->coefficients(plain, i, a);
+      lap->coefficients(cached, i, b);
+      ASSERT_EQ(a, b) << name << " at " << i;
+    }
+  }
+  auto density_plain = mps::make_support(v.kernel, re_density, l0, L.x, L.list);
+  auto density_cached = density_plain;
+  density_cached.pairs = &table;
+  ASSERT_NE(density_cached.cached_weights(L.centre), nullptr);
+  for (mps::Index i = 0; i < n; ++i) ASSERT_EQ(mps::number_density_at(density_plain, i), mps::number_density_at(density_cached, i));
+  // A radius the table does not hold is evaluated, not read (its pairs are still the candidates).
+  auto other = mps::make_support(v.kernel, 0.9 * re, l0, L.x, L.list);
+  other.pairs = &table;
+  EXPECT_EQ(other.cached_weights(L.centre), nullptr);
+  auto other_plain = mps::make_support(v.kernel, 0.9 * re, l0, L.x, L.list);
+  EXPECT_EQ(mps::number_density_at(other, L.centre), mps::number_density_at(other_plain, L.centre));
+  // The comparison can fail: a table tabulated at other positions gives other values.
+  std::vector<mps::Vec2> moved = L.x;
+  for (auto& x : moved) x *= 1.01;
+  mps::KernelPairs stale;
+  mps::build_kernel_pairs(kernel, &inner, moved, L.list, stale);
+  density_cached.pairs = &stale;
+  EXPECT_NE(mps::number_density_at(density_plain, L.centre), mps::number_density_at(density_cached, L.centre));
+}
+
+INSTANTIATE_TEST_SUITE_P(Kernels, EveryScheme,
+                         ::testing::Values(Variant{mps::KernelType::wendland, 2.4}, Variant{mps::KernelType::wendland, 3.1},
+                                           Variant{mps::KernelType::standard, 3.1}, Variant{mps::KernelType::standard, 4.0}));
+
 // A particle with too few neighbours for its correction matrix falls back to the standard
 // operator, and the fallback is counted.
 TEST(Operators, SingularCorrectionFallsBackAndIsCounted) {

@@ -24,8 +24,8 @@ struct NeighbourList {
   std::size_t pairs() const { return index.size(); }
 };
 
-// Builds the list of all pairs with |x_i - x_j| < radius using cells of side `radius`, so only
-// the 3 x 3 surrounding cells are searched. Neighbours of each particle are in ascending index
+// Builds the list of all pairs with |x_i - x_j| < radius using cells of side radius / 2, so only
+// the 5 x 5 surrounding cells are searched. Neighbours of each particle are in ascending index
 // order, whatever the thread count (results are reproducible). `out` keeps its storage.
 void build_neighbour_list(std::span<const Vec2> positions, double radius, NeighbourList& out);
 

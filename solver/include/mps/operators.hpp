@@ -17,6 +17,36 @@
 
 namespace mps {
 
+// The pairs of a neighbour list within one kernel's radius, with their weights, at one set of
+// positions. Several operators of a step are evaluated at the same positions with the same radius
+// (after the prediction: the free surface, the PPE source, the PPE matrix, the pressure gradient);
+// with this table the distance test and the kernel run once per pair instead of once per operator
+// (issue #8), and the values the operators see are bit for bit the same.
+struct KernelPairs {
+  double radius = 0.0;         // m: the kernel radius the weights belong to
+  double inner_radius = 0.0;   // m: a second, smaller kernel radius tabulated too (0: none)
+  std::vector<Index> offset;   // size n + 1
+  std::vector<Index> index;    // neighbours of i within the radius, in the list's (ascending) order
+  std::vector<double> weight;  // w(|r_ij|) of each
+  std::vector<double> inner_weight;  // the second kernel's w(|r_ij|), 0 beyond inner_radius
+
+  std::span<const Index> of(Index i) const {
+    return {index.data() + offset[i], static_cast<std::size_t>(offset[i + 1] - offset[i])};
+  }
+  // The tabulated weights of a kernel of this radius, or null.
+  const double* weights_for(double r_e, Index i) const {
+    if (r_e == radius) return weight.data() + offset[i];
+    if (r_e == inner_radius && inner_radius > 0.0) return inner_weight.data() + offset[i];
+    return nullptr;
+  }
+};
+
+// Fills `out` from the pairs of `list` with |x_j - x_i| < kernel.radius(), with the weights of
+// `kernel` and, if given, of `inner` (a kernel of the same type and a radius no larger, e.g. the
+// number density's); `out` keeps its storage from call to call.
+void build_kernel_pairs(const Kernel& kernel, const Kernel* inner, std::span<const Vec2> position, const NeighbourList& list,
+                        KernelPairs& out);
+
 // What one operator of radius r_e needs: positions, the step's neighbour list (built with a
 // radius >= r_e), the kernel and its lattice reference values n0 and lambda.
 struct OperatorSupport {
@@ -30,8 +60,13 @@ struct OperatorSupport {
   // The lattice spacing the reference belongs to (m); 0 if unknown (then the schemes that need
   // it recover it from reference.n0, which is strictly decreasing in l0 for a fixed r_e).
   double l0 = 0.0;
+  // Optional: the pairs within a radius >= r_e at these same positions. The operator then visits
+  // only them, and reads their weights instead of evaluating the kernel when the radii are equal.
+  const KernelPairs* pairs = nullptr;
 
   bool takes_part(Index j) const { return skip.empty() || !skip[j]; }
+  const double* cached_weights(Index i) const { return pairs ? pairs->weights_for(kernel.radius(), i) : nullptr; }
+  std::span<const Index> candidates(Index i) const { return pairs ? pairs->of(i) : neighbours->of(i); }
 
   // Calls visit(j, r_ij, |r_ij|, w_ij) for every taking-part neighbour with w_ij > 0,
   // r_ij = x_j - x_i.
@@ -40,8 +75,18 @@ struct OperatorSupport {
   template <class Visit>
   void for_each_neighbour(Index i, Visit&& visit) const {
     const Vec2 xi = position[i];
+    if (const double* w = cached_weights(i)) {
+      const std::span<const Index> js = pairs->of(i);
+      for (std::size_t k = 0; k < js.size(); ++k) {
+        const Index j = js[k];
+        if (!takes_part(j) || !(w[k] > 0.0)) continue;
+        const Vec2 rij = position[j] - xi;
+        visit(j, rij, std::sqrt(rij.squaredNorm()), w[k]);
+      }
+      return;
+    }
     const double re2 = kernel.radius() * kernel.radius();
-    for (const Index j : neighbours->of(i)) {
+    for (const Index j : candidates(i)) {
       if (!takes_part(j)) continue;
       const Vec2 rij = position[j] - xi;
       const double r2 = rij.squaredNorm();
@@ -56,8 +101,15 @@ struct OperatorSupport {
   template <class Visit>
   void for_each_index_in_range(Index i, Visit&& visit) const {
     const Vec2 xi = position[i];
+    if (const double* w = cached_weights(i)) {
+      const std::span<const Index> js = pairs->of(i);
+      for (std::size_t k = 0; k < js.size(); ++k) {
+        if (takes_part(js[k]) && w[k] > 0.0) visit(js[k]);
+      }
+      return;
+    }
     const double re2 = kernel.radius() * kernel.radius();
-    for (const Index j : neighbours->of(i)) {
+    for (const Index j : candidates(i)) {
       if (takes_part(j) && (position[j] - xi).squaredNorm() < re2) visit(j);
     }
   }

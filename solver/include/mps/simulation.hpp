@@ -117,6 +117,7 @@ class Simulation {
 
  private:
   void build_neighbours(std::span<const Vec2> x);
+  void tabulate_pairs();
   void compute_wall_references();
   void update_skip();
   void collide(double dt);
@@ -140,6 +141,7 @@ class Simulation {
   std::unique_ptr<LinearSolver> solver_;
 
   NeighbourList neighbours_;
+  KernelPairs pairs_;  // the pairs and weights at x* (tabulate_pairs)
   std::vector<double> wall_reference_;  // n0 of each particle: n0, or a one-row wall's own (see .cpp)
   std::vector<char> skip_;           // dummy particles: number density only
   std::vector<Vec2> x_start_;        // positions at the start of the step
