@@ -422,11 +422,22 @@ def extract_metric(metric, run_dir, record, earlier=None):
                 if f"{axis}_range" in metric:
                     a, b = metric[f"{axis}_range"]
                     rows = [r for r in rows if a <= float(r[axis]) <= b]
-            # a wall metric reduces first over the wall particles of each sample (mean), then over time
-            per_time = {}
-            for r in rows:
-                per_time.setdefault(r["time"], []).append(num(r[metric.get("column", "pressure")]))
-            values = [reduce_values(v, metric.get("over_wall", "mean")) for _, v in sorted(per_time.items(), key=lambda kv: float(kv[0]))]
+            column = metric.get("column", "pressure")
+            if "per_particle" in metric:
+                # each wall particle's samples reduced over time first (`per_particle`, e.g. its
+                # time mean), then `reduce` over the particles (e.g. the peak of the time-mean profile)
+                per_particle = {}
+                for r in rows:
+                    per_particle.setdefault(r["particle"], []).append(num(r[column]))
+                values = [reduce_values(v, metric["per_particle"]) for _, v in sorted(per_particle.items(), key=lambda kv: int(kv[0]))]
+                if metric.get("reduce") == "integral":
+                    raise CampaignError(f"metric {metric['name']}: per_particle reduces over particles, not over time: no integral")
+            else:
+                # a wall metric reduces first over the wall particles of each sample (mean), then over time
+                per_time = {}
+                for r in rows:
+                    per_time.setdefault(r["time"], []).append(num(r[column]))
+                values = [reduce_values(v, metric.get("over_wall", "mean")) for _, v in sorted(per_time.items(), key=lambda kv: float(kv[0]))]
         else:
             if rows and metric["column"] not in rows[0]:
                 raise CampaignError(f"metric {metric['name']}: no column '{metric['column']}' in {path}")

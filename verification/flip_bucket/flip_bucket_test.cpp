@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <map>
 #include <numbers>
 
@@ -337,6 +339,32 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"sweep_beta30_R040", "modified", 10, "nightly", sweep(30, 0.40)},
                       Case{"sweep_beta40_R040", "modified", 10, "nightly", sweep(40, 0.40)}),
     [](const auto& info) { return info.param.name; });
+
+// The campaigns read the default case's reference values from reference/flip_bucket/
+// default_case.csv (values, not formulas); they must be what correlations.hpp gives there.
+TEST(FlipBucketReference, DefaultCaseTableMatchesTheCorrelations) {
+  std::ifstream in(mpsvv::source_dir() / "reference" / "flip_bucket" / "default_case.csv");
+  ASSERT_TRUE(in) << "reference/flip_bucket/default_case.csv is unreadable";
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), 2u) << "a header and the default row";
+  std::map<std::string, double> v;
+  for (std::size_t k = 1; k < rows[0].size(); ++k) v[rows[0][k]] = std::stod(rows[1][k]);
+  const Geometry g;
+  EXPECT_EQ(v["h0_m"], kH0);
+  EXPECT_EQ(v["F0"], kF0);
+  EXPECT_EQ(v["R_m"], g.radius);
+  EXPECT_EQ(v["beta_deg"], g.beta_deg);
+  EXPECT_NEAR(v["h_pm_over_h0_centripetal"], flip_bucket::centripetal_h_pm_over_h0(kF0, kH0, g.radius), 1e-6);
+  EXPECT_NEAR(v["h_pm_over_h0_heller_eq13"], flip_bucket::heller_h_pm_over_h0(g.beta_deg, kF0), 1e-6);
+  EXPECT_NEAR(v["x_pm_heller_eq12"], flip_bucket::heller_x_pm_over_r_sin_beta(g.beta_deg), 1e-6);
+}
 
 // Model only what the scene requires: doubling the approach channel or the run time must change
 // the peak head and the profile by less than 2 % (issue #5), so the shorter ones are used.

@@ -19,6 +19,7 @@ Exits 77 (ctest: skipped) when Snakemake is not installed.
 import argparse
 import glob
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -166,6 +167,30 @@ def main():
     check(None not in (shifted, plain, unscaled) and abs(shifted - (plain - 1.0)) < 1e-12
           and abs(plain - 2.0e-4 * unscaled) < 1e-12 * abs(unscaled),
           f"offset is added after scale ({shifted} = {plain} - 1)")
+
+    # 6. per_particle: each wall particle reduced over time first, then over the particles
+    synth = os.path.join(work, "synthetic_run")
+    os.makedirs(synth, exist_ok=True)
+    with open(os.path.join(synth, "wall_w.csv"), "w") as f:
+        f.write("time,particle,arc_length,x,y,pressure\n")
+        for t, (a, b) in zip((0.0, 1.0, 2.0), ((1.0, 4.0), (3.0, 2.0), (5.0, 3.0))):
+            f.write(f"{t},7,0,0.1,0,{a}\n{t},9,0,0.2,0,{b}\n")
+    srec = {"end_time_s": 2.0}
+    peak = C.extract_metric({"name": "peak", "from": "wall", "probe": "w", "per_particle": "mean", "reduce": "max"}, synth, srec)
+    check(peak is not None and abs(peak - 3.0) < 1e-12, f"per_particle mean then max: the peak of the time means 3 and 3 (got {peak})")
+    late = C.extract_metric({"name": "late", "from": "wall", "probe": "w", "per_particle": "mean", "reduce": "max",
+                             "time_fraction": [0.5, 1.0]}, synth, srec)
+    check(late is not None and abs(late - 4.0) < 1e-12, f"per_particle keeps the time window (time means 4 and 2.5: got {late})")
+    spread = C.extract_metric({"name": "s", "from": "wall", "probe": "w", "per_particle": "std", "reduce": "mean"}, synth, srec)
+    want = 0.5 * (math.sqrt(8.0 / 3.0) + math.sqrt(2.0 / 3.0))
+    check(spread is not None and abs(spread - want) < 1e-12, f"per_particle std then mean ({spread} = {want})")
+    usual = C.extract_metric({"name": "u", "from": "wall", "probe": "w", "reduce": "max"}, synth, srec)
+    check(usual is not None and abs(usual - 4.0) < 1e-12, f"without per_particle: the mean over the wall, then max over time (got {usual})")
+    try:
+        C.extract_metric({"name": "i", "from": "wall", "probe": "w", "per_particle": "mean", "reduce": "integral"}, synth, srec)
+        check(False, "per_particle with an integral over time is refused")
+    except C.CampaignError as e:
+        check("per_particle" in str(e), f"per_particle with an integral is refused: {e}")
 
     print(f"\n{len(failures)} failure(s)" if failures else "\nall checks passed")
     return 1 if failures else 0

@@ -1,0 +1,30 @@
+# Speed against accuracy on the flip bucket (scenes/flip_bucket.yaml, the default case: h0 = 0.04 m,
+# F0 = 3, R = 0.25 m, beta = 30 deg, run to 0.8 s, window the second half): the peak of the time-mean
+# invert head h_PM against the centripetal estimate while the user turns the resolution, the
+# Courant number, the linear solver and the algorithm. Quick tier (CI): 5 points, about 2.5 min of
+# one core; flip_bucket.yaml is the nightly sweep (h0/l0 = 8-20). The metrics are the flip-bucket
+# study's estimators (verification/flip_bucket/README.md). tradeoff.py makes the Pareto front,
+# the knee and the settings to use (README.md).
+name: tradeoff_flip_bucket_quick
+description: Flip bucket, h_PM against the centripetal estimate, h0/l0 = 8 and 12, Courant, solver, algorithm.
+scene: scenes/flip_bucket.yaml
+tier: quick
+unstable_is_a_result: true          # a setting that blows up (named) is a finding of the trade
+set:
+  output.frame_interval: 10.0       # s: no frames but the first and last
+  output.probe_interval: 0.001      # s: about every second step at h0/l0 = 8 (the invert head is noisy)
+points:
+  - {id: n8_C0.1, set: {numerics.l0: 0.005, numerics.courant: 0.1}}
+  - {id: n8_C0.2, set: {numerics.l0: 0.005, numerics.courant: 0.2}}
+  - {id: n8_C0.1_amg, set: {numerics.l0: 0.005, numerics.courant: 0.1, numerics.solver.type: amg_cg}}
+  - {id: n8_C0.1_orig, set: {numerics.l0: 0.005, numerics.courant: 0.1, numerics.algorithm: original}}
+  - {id: n12_C0.2, set: {numerics.l0: 0.0033333333, numerics.courant: 0.2}}
+include: [verification/campaigns/metrics/flip_bucket.yaml]   # the invert metrics, defined once
+metrics:
+  - {use: h_pm_error_centripetal}
+  - {use: h_pm_over_h0}
+  - {use: h_pm_error_heller}
+  - {use: invert_oscillation_over_h0}
+  - {use: steps}
+  - {use: ppe_iterations_mean}
+  - {use: wall_time_s}
