@@ -21,7 +21,10 @@ if(TARGET amgcl::amgcl)
   target_link_libraries(mps PRIVATE amgcl::amgcl)
   target_compile_definitions(mps PRIVATE MPS_HAVE_AMGCL)
 endif()
-target_compile_options(mps PRIVATE -Wall -Wextra)
+# -fno-math-errno: the solver never reads errno, and without it every std::sqrt keeps a branch to
+# the library call that would set it, so a square root whose value is unused cannot be dropped and
+# loops with one do not vectorise. Results are unchanged (sqrt is correctly rounded either way).
+target_compile_options(mps PRIVATE -Wall -Wextra -fno-math-errno)
 set_source_files_properties(src/runner.cpp PROPERTIES COMPILE_DEFINITIONS
   "MPS_GIT_REVISION=\"${MPS_GIT_REVISION}\";MPS_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 

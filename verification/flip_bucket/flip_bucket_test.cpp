@@ -79,6 +79,9 @@ struct Measured {
   double profile_rms = 0;                       // RMS(H_p - Juon & Hager) over -1 <= X_p <= 0
   long balance_error = 0;                       // created - removed - (held - initial)
   double takeoff_speed = 0, takeoff_angle = 0, jet_thickness = 0;
+  // The approach flow as it reaches the bucket (time means over the window, fluid particles in
+  // the 0.08 m of channel ending 0.02 m before the bucket): depth, mean speed, their Froude number.
+  double approach_depth = 0, approach_speed = 0, approach_froude = 0;
   std::vector<double> nappe_x, upper, lower;    // time-mean nappes, m
   double upper_rms = 0, lower_rms = 0;          // against the ballistic nappes, / h0
   mps::RunResult run;
@@ -117,6 +120,11 @@ Measured simulate(const Case& c, const std::filesystem::path& out) {
   std::vector<int> nap_n(nbins, 0);
   double vx = 0, vy = 0, thick = 0;
   int takeoff_n = 0;
+  const double xa1 = -rsb - 0.02, xa0 = xa1 - 0.08;  // the approach window, m (x = 0 at the lip)
+  const int abins = std::max(1, static_cast<int>((xa1 - xa0) / (2.0 * l0)));
+  double depth_sum = 0, speed_sum = 0;
+  long speed_n = 0;
+  int depth_samples = 0;
   Measured m;
   mps::RunOptions opt;
   opt.out_dir = out;
@@ -155,6 +163,29 @@ Measured simulate(const Case& c, const std::filesystem::path& out) {
       }
     }
     if (top_at_lip > y_lip) thick += top_at_lip - y_lip;
+    // Approach depth: the mean over bins of 2 l0 of the top fluid particle's height plus l0/2.
+    std::vector<double> top(abins, -1e300);
+    for (mps::Index i = 0; i < P.size(); ++i) {
+      if (P.kind[i] != mps::Kind::fluid) continue;
+      const mps::Vec2& x = P.position[i];
+      if (x.x() < xa0 || x.x() >= xa1) continue;
+      const int b = std::min(abins - 1, static_cast<int>((x.x() - xa0) / (2.0 * l0)));
+      top[b] = std::max(top[b], x.y());
+      speed_sum += P.velocity[i].x();
+      ++speed_n;
+    }
+    double depth = 0;
+    int filled = 0;
+    for (double y : top) {
+      if (y > -1e299) {
+        depth += y + 0.5 * l0;
+        ++filled;
+      }
+    }
+    if (filled == abins) {
+      depth_sum += depth / filled;
+      ++depth_samples;
+    }
     for (int b = 0; b < nbins; ++b) {
       if (up[b] > -1e299) {
         up_sum[b] += up[b];
@@ -207,6 +238,11 @@ Measured simulate(const Case& c, const std::filesystem::path& out) {
   m.h_pm /= kH0;
   m.h_pm_first /= kH0;
   m.h_pm_second /= kH0;
+  if (depth_samples > 0 && speed_n > 0) {
+    m.approach_depth = depth_sum / depth_samples;
+    m.approach_speed = speed_sum / speed_n;
+    m.approach_froude = m.approach_speed / std::sqrt(kG * m.approach_depth);
+  }
   if (takeoff_n > 0) {
     m.takeoff_speed = std::hypot(vx, vy) / takeoff_n;
     m.takeoff_angle = std::atan2(vy, vx);
@@ -278,7 +314,16 @@ mpsvv::CaseResult describe(const Case& c, const Measured& m) {
       .metric("profile_rms_juon_hager", m.profile_rms).metric("discharge_m2_s", m.discharge).metric("discharge_target_m2_s", q)
       .metric("oscillation_over_h0", m.oscillation).metric("takeoff_speed_m_s", m.takeoff_speed)
       .metric("takeoff_angle_deg", m.takeoff_angle * 180.0 / std::numbers::pi).metric("jet_thickness_m", m.jet_thickness)
-      .metric("upper_nappe_rms_over_h0", m.upper_rms).metric("lower_nappe_rms_over_h0", m.lower_rms);
+      .metric("upper_nappe_rms_over_h0", m.upper_rms).metric("lower_nappe_rms_over_h0", m.lower_rms)
+      .metric("approach_depth_over_h0", m.approach_depth / kH0).metric("approach_speed_over_v0", m.approach_speed / speed())
+      .metric("approach_froude", m.approach_froude)
+      // The references evaluated at the approach flow the bucket receives rather than the inflow's
+      // nominal one (the stream changes along the channel, README.md): h_PM over the measured depth
+      // against 1 + F_a^2 h_a / R.
+      .metric("h_pm_over_approach_depth", m.approach_depth > 0 ? m.h_pm * kH0 / m.approach_depth : std::nan(""))
+      .metric("h_pm_centripetal_at_approach", m.approach_depth > 0
+                                                  ? flip_bucket::centripetal_h_pm_over_h0(m.approach_froude, m.approach_depth, g.radius)
+                                                  : std::nan(""));
   std::vector<std::vector<double>> prof;
   for (std::size_t k = 0; k < m.Xp.size(); ++k) {
     prof.push_back({m.Xp[k], m.head_mean[k] / kH0, m.head_rms[k] / kH0, (m.head_mean[k] - kH0) / (m.h_pm * kH0 - kH0),
@@ -309,6 +354,10 @@ TEST_P(FlipBucket, InvertPressureAgainstCorrelations) {
               r.json()["metrics"]["h_pm_centripetal"].get<double>(), m.x_pm, r.json()["metrics"]["x_pm_heller_eq12"].get<double>(),
               m.profile_rms, m.discharge, kH0 * speed(), m.oscillation, std::abs(m.h_pm_first / m.h_pm_second - 1.0), m.upper_rms,
               m.lower_rms, m.balance_error, mps::to_string(m.run.status));
+  std::printf("%s: approach flow h_a/h0 = %.3f, V_a/V0 = %.3f, F_a = %.3f; h_PM/h_a = %.3f against 1 + F_a^2 h_a/R = %.3f\n", c.name.c_str(),
+              m.approach_depth / kH0, m.approach_speed / speed(), m.approach_froude,
+              m.approach_depth > 0 ? m.h_pm * kH0 / m.approach_depth : std::nan(""),
+              m.approach_depth > 0 ? flip_bucket::centripetal_h_pm_over_h0(m.approach_froude, m.approach_depth, c.geometry.radius) : std::nan(""));
   if (c.mutant) {
     EXPECT_FALSE(r.passed()) << "the checks did not catch the mutant " << c.name;
     return;
@@ -372,6 +421,8 @@ TEST(FlipBucketSensitivity, sensitivity_n8) {
   const Case base{"sensitivity_base", "modified", 8, "quick", {}};
   Case longer = base, later = base;
   longer.geometry.approach *= 2.0;
+  // The window moves with the longer channel: the extra travel time L / V0 is added to the run.
+  longer.geometry.end_time += base.geometry.approach / speed();
   later.geometry.end_time *= 2.0;
   const auto dir = mpsvv::results_dir() / "runs" / "flip_bucket";
   const Measured a = simulate(base, dir / "sensitivity_base"), b = simulate(longer, dir / "sensitivity_approach_x2"),
@@ -390,11 +441,23 @@ TEST(FlipBucketSensitivity, sensitivity_n8) {
   r.check({"peak_change_time_x2", "|h_PM(2 T) / h_PM(T) - 1|", std::abs(t.h_pm / a.h_pm - 1.0), 0.02, mpsvv::Comparison::at_most, false, "", src});
   r.check({"profile_change_approach_x2", "max |h_p(2 L) - h_p(L)| / h_PM", profile_change(b), 0.02, mpsvv::Comparison::at_most, false, "", src});
   r.check({"profile_change_time_x2", "max |h_p(2 T) - h_p(T)| / h_PM", profile_change(t), 0.02, mpsvv::Comparison::at_most, false, "", src});
+  // The same peak against the centripetal estimate at the approach flow each run's bucket receives
+  // (measured upstream of the bucket): what changes with the channel, if the bucket is right.
+  const auto at_approach = [](const Measured& x) {
+    return x.h_pm * kH0 / x.approach_depth / flip_bucket::centripetal_h_pm_over_h0(x.approach_froude, x.approach_depth, Geometry{}.radius);
+  };
+  r.check({"normalised_peak_change_approach_x2", "|q(2 L) / q(L) - 1|, q = (h_PM / h_a) / (1 + F_a^2 h_a / R), at the measured approach flow",
+           std::abs(at_approach(b) / at_approach(a) - 1.0), 0.02, mpsvv::Comparison::at_most, false, "", src});
+  r.metric("approach_depth_over_h0_base", a.approach_depth / kH0).metric("approach_depth_over_h0_approach_x2", b.approach_depth / kH0)
+      .metric("approach_froude_base", a.approach_froude).metric("approach_froude_approach_x2", b.approach_froude)
+      .metric("peak_over_centripetal_at_approach_base", at_approach(a)).metric("peak_over_centripetal_at_approach_x2", at_approach(b));
   r.metric("h_pm_base", a.h_pm).metric("h_pm_approach_x2", b.h_pm).metric("h_pm_time_x2", t.h_pm)
       .metric("profile_rms_base", a.profile_rms).metric("profile_rms_approach_x2", b.profile_rms).metric("profile_rms_time_x2", t.profile_rms);
   r.write(mpsvv::results_dir());
   std::printf("sensitivity: h_PM/h0 base %.3f, approach x2 %.3f, time x2 %.3f; profile change %.3f / %.3f\n", a.h_pm, b.h_pm, t.h_pm,
               profile_change(b), profile_change(t));
+  std::printf("approach flow: h_a/h0 %.3f / %.3f, F_a %.3f / %.3f; h_PM/h_a over 1 + F_a^2 h_a/R: %.3f / %.3f\n", a.approach_depth / kH0,
+              b.approach_depth / kH0, a.approach_froude, b.approach_froude, at_approach(a), at_approach(b));
   EXPECT_EQ(a.run.status, mps::RunStatus::finished);
   EXPECT_EQ(b.run.status, mps::RunStatus::finished);
   EXPECT_EQ(t.run.status, mps::RunStatus::finished);
