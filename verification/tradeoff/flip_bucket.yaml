@@ -1,7 +1,8 @@
 # Speed against accuracy on the flip bucket, nightly: h0/l0 = 8, 12 and 20, Courant 0.1 and 0.2,
 # the modified and the original algorithm, and at h0/l0 = 20 the AMG-CG solver and a tolerance of
-# 1e-4. 14 runs, about 40 min of one core (each h0/l0 = 20 run some 4-6 min). The quick subset is
-# flip_bucket_quick.yaml; the metrics are verification/campaigns/metrics/flip_bucket.yaml.
+# 1e-4, and the source's density weight gamma = 0.05 at each resolution. 17 runs, about 50 min of
+# one core (each h0/l0 = 20 run some 4-6 min). The quick subset is flip_bucket_quick.yaml; the
+# metrics are verification/campaigns/metrics/flip_bucket.yaml.
 name: tradeoff_flip_bucket
 description: Flip bucket, h_PM against the centripetal estimate, h0/l0 = 8-20, Courant, algorithm, solver.
 scene: scenes/flip_bucket.yaml
@@ -24,6 +25,10 @@ grid:
 points:
   - {id: n20_C0.1_mod_amg, set: {numerics.l0: 0.002, numerics.courant: 0.1, numerics.algorithm: modified, numerics.solver.type: amg_cg}}
   - {id: n20_C0.1_mod_tol1e-4, set: {numerics.l0: 0.002, numerics.courant: 0.1, numerics.algorithm: modified, numerics.solver.tolerance: 1.0e-4}}
+  # the mixed source's density term 5x stronger: the approach stream keeps its speed (flip-bucket README)
+  - {id: n8_C0.1_mod_gamma0.05, set: {numerics.l0: 0.005, numerics.courant: 0.1, numerics.algorithm: modified, numerics.source.gamma: 0.05}}
+  - {id: n12_C0.1_mod_gamma0.05, set: {numerics.l0: 0.0033333333, numerics.courant: 0.1, numerics.algorithm: modified, numerics.source.gamma: 0.05}}
+  - {id: n20_C0.1_mod_gamma0.05, set: {numerics.l0: 0.002, numerics.courant: 0.1, numerics.algorithm: modified, numerics.source.gamma: 0.05}}
 include: [verification/campaigns/metrics/flip_bucket.yaml]   # the invert metrics, defined once
 metrics:
   - {use: h_pm_error_centripetal}

@@ -1,8 +1,8 @@
 # Speed against accuracy on the flip bucket (scenes/flip_bucket.yaml, the default case: h0 = 0.04 m,
 # F0 = 3, R = 0.25 m, beta = 30 deg, run to 0.8 s, window the second half): the peak of the time-mean
 # invert head h_PM against the centripetal estimate while the user turns the resolution, the
-# Courant number, the linear solver and the algorithm. Quick tier (CI): 5 points, about 2.5 min of
-# one core; flip_bucket.yaml is the nightly sweep (h0/l0 = 8-20). The metrics are the flip-bucket
+# Courant number, the linear solver, the PPE source's density weight and the algorithm. Quick tier
+# (CI): 6 points, about 3 min of one core; flip_bucket.yaml is the nightly sweep (h0/l0 = 8-20). The metrics are the flip-bucket
 # study's estimators (verification/flip_bucket/README.md). tradeoff.py makes the Pareto front,
 # the knee and the settings to use (README.md).
 name: tradeoff_flip_bucket_quick
@@ -19,6 +19,8 @@ points:
   - {id: n8_C0.1_amg, set: {numerics.l0: 0.005, numerics.courant: 0.1, numerics.solver.type: amg_cg}}
   - {id: n8_C0.1_orig, set: {numerics.l0: 0.005, numerics.courant: 0.1, numerics.algorithm: original}}
   - {id: n12_C0.2, set: {numerics.l0: 0.0033333333, numerics.courant: 0.2}}
+  # the mixed source's density term 5x stronger: the approach stream keeps its speed (flip-bucket README)
+  - {id: n8_C0.1_gamma0.05, set: {numerics.l0: 0.005, numerics.courant: 0.1, numerics.source.gamma: 0.05}}
 include: [verification/campaigns/metrics/flip_bucket.yaml]   # the invert metrics, defined once
 metrics:
   - {use: h_pm_error_centripetal}
