@@ -6,7 +6,7 @@
 # the test flip_bucket_study.DefaultCaseTableMatchesTheCorrelations).
 description: flip-bucket metrics (scenes/flip_bucket.yaml, the default case)
 metrics:
-  h_pm_over_h0:
+  h_pm_over_h0: &invert_peak
     description: h_PM / h0, the peak over the bucket (-1 <= X_p <= 0) of the time-mean invert pressure head, over the second half of the run
     from: wall
     probe: invert
@@ -16,38 +16,20 @@ metrics:
     per_particle: mean
     reduce: max
     scale: 2.548419979612640e-3   # 1 / (rho g h0) = 1 / (1000 * 9.81 * 0.04) 1/Pa
+  # The same peak relative to a reference value (YAML merge key: h_pm_over_h0's keys, then these).
   h_pm_error_centripetal:
-    description: h_PM / h0 over the centripetal estimate 1 + F0^2 h0 / R = 2.44, minus 1 (issue #5's physical estimate)
-    from: wall
-    probe: invert
-    column: pressure
-    x_range: [-0.125, 0.0]
-    time_fraction: [0.5, 1.0]
-    per_particle: mean
-    reduce: max
-    scale: 2.548419979612640e-3   # 1 / (rho g h0) 1/Pa
+    <<: *invert_peak
+    description: h_PM / h0 over the centripetal estimate 1 + F0^2 h0 / R = 2.44, minus 1 (issue 5's physical estimate)
     relative_to_reference: {file: reference/flip_bucket/default_case.csv, where: {case: default}, column: h_pm_over_h0_centripetal}
   h_pm_error_heller:
+    <<: *invert_peak
     description: h_PM / h0 over Heller et al. (2005) eq. 13 as the seed prints it (1.35), minus 1 (a documented discrepancy, reference/flip_bucket/README.md)
-    from: wall
-    probe: invert
-    column: pressure
-    x_range: [-0.125, 0.0]
-    time_fraction: [0.5, 1.0]
-    per_particle: mean
-    reduce: max
-    scale: 2.548419979612640e-3   # 1 / (rho g h0) 1/Pa
     relative_to_reference: {file: reference/flip_bucket/default_case.csv, where: {case: default}, column: h_pm_over_h0_heller_eq13}
   invert_oscillation_over_h0:
-    description: the mean over the bucket's invert particles of the RMS of the pressure head about its time mean, over h0 (issue #5's oscillation)
-    from: wall
-    probe: invert
-    column: pressure
-    x_range: [-0.125, 0.0]
-    time_fraction: [0.5, 1.0]
+    <<: *invert_peak
+    description: the mean over the bucket's invert particles of the RMS of the pressure head about its time mean, over h0 (issue 5's oscillation)
     per_particle: std
     reduce: mean
-    scale: 2.548419979612640e-3   # 1 / (rho g h0) 1/Pa
   steps: {from: run, key: steps}
   ppe_iterations_mean: {from: run, key: ppe.iterations_mean}
   wall_time_s: {from: run, key: wall_time_s}
