@@ -123,8 +123,10 @@ void assemble_ppe(const LaplacianScheme& scheme, const OperatorSupport& support,
       }
       scheme.coefficients(support, i, c);
       // Entries in column order (the stencils list neighbours in ascending index, and rows
-      // follow particles); a stencil that does not is sorted, repeated columns are summed.
-      Index k = 0;
+      // follow particles): the diagonal's slot is taken where the columns pass the row's own,
+      // its value written once the row is summed. A stencil that is not in order is sorted,
+      // repeated columns summed.
+      Index k = 0, diagonal_at = -1;
       double diagonal = 0.0, b = -source[i];
       bool sorted = true;
       for (const auto& [j, a] : c) {
@@ -136,13 +138,20 @@ void assemble_ppe(const LaplacianScheme& scheme, const OperatorSupport& support,
           out.couples_dirichlet[row] = 1;
           continue;
         }
+        if (diagonal_at < 0 && cj > row) {
+          diagonal_at = k;
+          col[k++] = row;
+        }
         if (k > 0 && cj <= col[k - 1]) sorted = false;
         col[k] = cj;
         val[k++] = -a;
       }
-      col[k] = row;
-      val[k++] = diagonal;
-      if (!sorted || (k > 1 && col[k - 2] > row)) {
+      if (diagonal_at < 0) {
+        diagonal_at = k;
+        col[k++] = row;
+      }
+      val[diagonal_at] = diagonal;
+      if (!sorted) {
         std::vector<std::pair<Index, double>> entries;
         for (Index e = 0; e < k; ++e) entries.emplace_back(col[e], val[e]);
         std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
