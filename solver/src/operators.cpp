@@ -26,6 +26,7 @@ void build_kernel_pairs(const Kernel& kernel, const Kernel* inner, std::span<con
                         KernelPairs& out) {
   const Index n = list.particles();
   const double re2 = kernel.radius() * kernel.radius();
+  const double inner2 = inner ? inner->radius() * inner->radius() : 0.0;
   if (inner && (inner->type() != kernel.type() || inner->radius() > kernel.radius()))
     throw Error("build_kernel_pairs: the inner kernel must be of the same type and no wider");
   out.radius = kernel.radius();
@@ -57,7 +58,9 @@ void build_kernel_pairs(const Kernel& kernel, const Kernel* inner, std::span<con
       const double r = std::sqrt(r2);
       out.index[k] = j;
       out.weight[k] = kernel(r);  // a w of 0 is kept; the visits skip it, as without the table
-      if (inner) out.inner_weight[k] = (*inner)(r);
+      // The inner kernel's range by the same squared-distance test the operators use (a sqrt
+      // rounded below the radius must not let in a pair that r^2 < r_e^2 keeps out).
+      if (inner) out.inner_weight[k] = r2 < inner2 ? (*inner)(r) : 0.0;
       ++k;
     }
   }
