@@ -1,12 +1,14 @@
 # Stability at the extremes (README.md here): maps of stable and unstable runs, each unstable run
 # with its failure mode named. Each map is a campaign through the campaign workflow, then
 # tradeoff.py stability. Per map: campaign stem, the two axes of the map, the default that must be
-# stable (scenes/README.md: courant 0.1, beta 0.97, r_e 3.1 l0, the mixed source), the metric
-# written in each cell.
+# stable at every point of the other axis (scenes/README.md: courant 0.1, beta 0.97, r_e 3.1 l0, the
+# mixed source; an operator map's default scheme at the default Courant number, '&' joining the
+# two: beyond its critical Courant number the default scheme blows up at H/l0 >= 20 as the Courant
+# map shows), the metric written in each cell.
 set(_maps
   "hydrostatic_courant|numerics.l0+numerics.algorithm,numerics.courant|numerics.courant=0.1|max_speed_over_sqrt_gH"
-  "hydrostatic_gradient|numerics.l0+numerics.gradient,numerics.courant|numerics.gradient=standard_min|max_speed_over_sqrt_gH"
-  "hydrostatic_laplacian|numerics.l0+numerics.laplacian,numerics.courant|numerics.laplacian=standard|max_speed_over_sqrt_gH"
+  "hydrostatic_gradient|numerics.l0+numerics.gradient,numerics.courant|numerics.gradient=standard_min&numerics.courant=0.1|max_speed_over_sqrt_gH"
+  "hydrostatic_laplacian|numerics.l0+numerics.laplacian,numerics.courant|numerics.laplacian=standard&numerics.courant=0.1|max_speed_over_sqrt_gH"
   "hydrostatic_re|numerics.l0+numerics.algorithm,numerics.re_laplacian|numerics.re_laplacian=3.1|bottom_pressure_ratio"
   "hydrostatic_beta|numerics.l0+numerics.algorithm,numerics.free_surface.beta|numerics.free_surface.beta=0.97|surface_fluid_ratio_max"
   "hydrostatic_dt|numerics.l0+numerics.source.type,numerics.courant|numerics.source.type=mixed|bottom_pressure_noise"

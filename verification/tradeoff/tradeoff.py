@@ -224,11 +224,16 @@ def cmd_stability(a) -> int:
           "issue #7: too few neighbours must be detected and reported, never a crash")
     r["metrics"]["too_few_neighbours"] = float(sum(1 for x in rows if x["too_few_neighbours"]))
     if a.default:
-        key, val = a.default.split("=", 1)
-        at_default = [x for x in rows if str(x["settings"].get(key)) == val or _close(x["settings"].get(key), val)]
+        # One or more key=value joined by '&': a run is at the default when it matches all of them
+        # (an operator map's default is its default scheme at the default Courant number, not the
+        # scheme at every Courant number of the map).
+        pairs = [d.split("=", 1) for d in a.default.split("&")]
+        at_default = [x for x in rows if all(str(x["settings"].get(k)) == v or _close(x["settings"].get(k), v) for k, v in pairs)]
         bad = [x for x in at_default if x["outcome"] != "finished"]
-        check(r, "default_is_stable", f"runs at the default {key} = {val} that did not finish", float(len(bad)), 0.0,
+        label = " and ".join(f"{k} = {v}" for k, v in pairs)
+        check(r, "default_is_stable", f"runs at the default {label} that did not finish", float(len(bad)), 0.0,
               "at_most", "the scene's default must be usable at every resolution of the map")
+        r["metrics"]["default_points"] = float(len(at_default))
     print(f"tradeoff: {write(r, a.results, 'stability', a.campaign)}")
     return 0
 
@@ -280,7 +285,7 @@ def main(argv=None) -> int:
     p.add_argument("--results", required=True)
     p.add_argument("--campaign", required=True)
     p.add_argument("--axes", type=lambda s: s.split(","), required=True)
-    p.add_argument("--default")
+    p.add_argument("--default", help="key=value[&key=value...]: the settings that must finish at every point of the other axis")
     p.add_argument("--cell", default="max_speed_over_sqrt_gH", help="the metric written in each cell of the map")
     p.add_argument("--tier", default="quick")
     a = ap.parse_args(argv)
