@@ -70,6 +70,11 @@ def main():
         cmd += ["--cores", str(args.cores)]
     if args.dry_run:
         cmd.append("--dry-run")
+    # Every point's results JSON and the summary as explicit targets: with only the summary as the
+    # target, Snakemake 7.21 (mtime triggers) took a summary newer than the campaign file as up to
+    # date and never ran points added to the campaign since (measured: 3 points added to the
+    # flip-bucket sweep were reported "failed" with nothing run). The caller's own arguments follow.
+    cmd += [f"{doc['name']}/{s['id']}.json" for s in specs] + [f"runs/campaigns/{doc['name']}/summary.json"]
     cmd += args.snakemake_args
     env = dict(os.environ, MPSVV_CAMPAIGN_NAME=doc["name"], MPSVV_TOTAL_POINTS=str(len(hashes)),
                MPSVV_CACHED_POINTS=str(len(cached)), MPSVV_CAMPAIGN_STATE=state_path, MPSVV_PROGRESS_RULE="run_point",

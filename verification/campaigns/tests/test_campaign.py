@@ -168,6 +168,22 @@ def main():
           and abs(plain - 2.0e-4 * unscaled) < 1e-12 * abs(unscaled),
           f"offset is added after scale ({shifted} = {plain} - 1)")
 
+    # 7. a point added to a campaign that already has its summary is run (Snakemake took the summary
+    # as up to date and ran nothing before the points became explicit targets, run_campaign.py)
+    grown = os.path.join(work, "tiny_grown.yaml")
+    with open(tiny) as f:
+        text = f.read()
+    with open(grown, "w") as f:
+        f.write(text.replace("numerics.courant: [0.05, 0.1, 0.2]", "numerics.courant: [0.05, 0.1, 0.2, 0.3]"))
+    # The point was added before the summary was last written (as when a file is edited while its
+    # sweep runs): the campaign file is older than the summary.
+    summary = os.path.join(work, "runs", "campaigns", doc["name"], "summary.json")
+    old = os.path.getmtime(summary) - 60.0
+    os.utime(grown, (old, old))
+    rc, out, state = run_campaign(grown, args.mps, work)
+    check(rc == 0 and state["runs_started"] == 1, f"a point added to a finished campaign is the one run (exit {rc}, ran {state['runs_started']})")
+    check(os.path.exists(os.path.join(work, doc["name"], "courant0.3.json")), "the added point has its results JSON")
+
     # 6. per_particle: each wall particle reduced over time first, then over the particles
     synth = os.path.join(work, "synthetic_run")
     os.makedirs(synth, exist_ok=True)
