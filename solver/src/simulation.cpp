@@ -233,10 +233,9 @@ void Simulation::build_neighbours(std::span<const Vec2> x) { build_neighbour_lis
 // weights: what every operator after the prediction reads (they all see x*).
 void Simulation::tabulate_pairs() {
   const Numerics& num = scene_.numerics;
-  const double re = std::max({num.re_gradient, num.re_laplacian});
-  const Kernel outer(num.kernel, std::max(re, num.re_density) * num.l0);
-  const Kernel density(num.kernel, num.re_density * num.l0);  // the number density's, usually the smaller
-  build_kernel_pairs(outer, density.radius() <= outer.radius() ? &density : nullptr, particles_.position, neighbours_, pairs_);
+  const Kernel outer(num.kernel, std::max({num.re_gradient, num.re_laplacian, num.re_density}) * num.l0);
+  const Kernel density(num.kernel, num.re_density * num.l0);  // the number density's, never the wider
+  build_kernel_pairs(outer, &density, particles_.position, neighbours_, pairs_);
 }
 
 // Prediction: u* = u + dt (nu lap u + g) for fluid particles (seed eq. 2 without pressure),

@@ -222,6 +222,11 @@ TEST_P(EveryScheme, ReadsTheSameFromTheTableOfPairs) {
   EXPECT_EQ(other.cached_weights(L.centre), nullptr);
   auto other_plain = mps::make_support(v.kernel, 0.9 * re, l0, L.x, L.list);
   EXPECT_EQ(mps::number_density_at(other, L.centre), mps::number_density_at(other_plain, L.centre));
+  // A radius wider than the table's (still inside the list's) takes its candidates from the list.
+  auto wider = mps::make_support(v.kernel, re + 0.3 * l0, l0, L.x, L.list);
+  auto wider_plain = wider;
+  wider.pairs = &table;
+  EXPECT_EQ(mps::number_density_at(wider, L.centre), mps::number_density_at(wider_plain, L.centre));
   // The comparison can fail: a table tabulated at other positions gives other values.
   std::vector<mps::Vec2> moved = L.x;
   for (auto& x : moved) x *= 1.01;

@@ -13,6 +13,7 @@
 
 #include "mps/probes.hpp"
 #include "mps/runner.hpp"
+#include "reference_table.hpp"
 #include "result.hpp"
 
 namespace {
@@ -30,34 +31,9 @@ const char* kLobovsky =
     "investigation of dynamic pressure loads during dam break. J. Fluids Struct. 48:407-434, H = 0.3 m, "
     "peak event 5 (Fig. 18)";
 
-// ---- reference tables (reference/dam_break/*.csv: '#' provenance lines, a header, rows) ----
-struct Table {
-  std::vector<std::string> columns;
-  std::vector<std::vector<std::string>> rows;
-  std::vector<double> column(const std::string& name) const {
-    const auto k = std::find(columns.begin(), columns.end(), name) - columns.begin();
-    std::vector<double> v;
-    for (const auto& r : rows) v.push_back(std::stod(r.at(k)));
-    return v;
-  }
-};
-
-Table read_table(const std::string& file) {
-  const auto path = mpsvv::source_dir() / "reference" / "dam_break" / file;
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path.string());
-  Table t;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> fields;
-    std::stringstream s(line);
-    for (std::string f; std::getline(s, f, ',');) fields.push_back(f);
-    if (t.columns.empty()) t.columns = fields;
-    else t.rows.push_back(fields);
-  }
-  return t;
-}
+// ---- reference tables: reference/dam_break/*.csv, read by the harness's read_reference_table ----
+using Table = mpsvv::ReferenceTable;
+Table read_table(const std::string& file) { return mpsvv::read_reference_table("dam_break/" + file); }
 
 // ---- series helpers ----
 // Linear interpolation of y(t) at t; NaN outside the sampled range (a run that stopped early).

@@ -4,14 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <map>
 #include <numbers>
 
 #include "correlations.hpp"
 #include "mps/probes.hpp"
 #include "mps/runner.hpp"
+#include "reference_table.hpp"
 #include "result.hpp"
 
 namespace {
@@ -86,6 +85,13 @@ struct Measured {
   double upper_rms = 0, lower_rms = 0;          // against the ballistic nappes, / h0
   mps::RunResult run;
 };
+
+// h_PM over the measured approach depth, and the centripetal estimate 1 + F_a^2 h_a / R at the
+// measured approach flow (NaN where the approach was not sampled).
+double h_pm_over_approach_depth(const Measured& m) { return m.approach_depth > 0 ? m.h_pm * kH0 / m.approach_depth : std::nan(""); }
+double centripetal_at_approach(const Measured& m, double radius) {
+  return m.approach_depth > 0 ? flip_bucket::centripetal_h_pm_over_h0(m.approach_froude, m.approach_depth, radius) : std::nan("");
+}
 
 // Peak of a profile over -1 <= X_p <= 0.
 void peak(const std::vector<double>& Xp, const std::vector<double>& h, double& h_max, double& x_at) {
@@ -320,10 +326,8 @@ mpsvv::CaseResult describe(const Case& c, const Measured& m) {
       // The references evaluated at the approach flow the bucket receives rather than the inflow's
       // nominal one (the stream changes along the channel, README.md): h_PM over the measured depth
       // against 1 + F_a^2 h_a / R.
-      .metric("h_pm_over_approach_depth", m.approach_depth > 0 ? m.h_pm * kH0 / m.approach_depth : std::nan(""))
-      .metric("h_pm_centripetal_at_approach", m.approach_depth > 0
-                                                  ? flip_bucket::centripetal_h_pm_over_h0(m.approach_froude, m.approach_depth, g.radius)
-                                                  : std::nan(""));
+      .metric("h_pm_over_approach_depth", h_pm_over_approach_depth(m))
+      .metric("h_pm_centripetal_at_approach", centripetal_at_approach(m, g.radius));
   std::vector<std::vector<double>> prof;
   for (std::size_t k = 0; k < m.Xp.size(); ++k) {
     prof.push_back({m.Xp[k], m.head_mean[k] / kH0, m.head_rms[k] / kH0, (m.head_mean[k] - kH0) / (m.h_pm * kH0 - kH0),
@@ -356,8 +360,7 @@ TEST_P(FlipBucket, InvertPressureAgainstCorrelations) {
               m.lower_rms, m.balance_error, mps::to_string(m.run.status));
   std::printf("%s: approach flow h_a/h0 = %.3f, V_a/V0 = %.3f, F_a = %.3f; h_PM/h_a = %.3f against 1 + F_a^2 h_a/R = %.3f\n", c.name.c_str(),
               m.approach_depth / kH0, m.approach_speed / speed(), m.approach_froude,
-              m.approach_depth > 0 ? m.h_pm * kH0 / m.approach_depth : std::nan(""),
-              m.approach_depth > 0 ? flip_bucket::centripetal_h_pm_over_h0(m.approach_froude, m.approach_depth, c.geometry.radius) : std::nan(""));
+              h_pm_over_approach_depth(m), centripetal_at_approach(m, c.geometry.radius));
   if (c.mutant) {
     EXPECT_FALSE(r.passed()) << "the checks did not catch the mutant " << c.name;
     return;
@@ -392,27 +395,17 @@ INSTANTIATE_TEST_SUITE_P(
 // The campaigns read the default case's reference values from reference/flip_bucket/
 // default_case.csv (values, not formulas); they must be what correlations.hpp gives there.
 TEST(FlipBucketReference, DefaultCaseTableMatchesTheCorrelations) {
-  std::ifstream in(mpsvv::source_dir() / "reference" / "flip_bucket" / "default_case.csv");
-  ASSERT_TRUE(in) << "reference/flip_bucket/default_case.csv is unreadable";
-  std::vector<std::vector<std::string>> rows;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  ASSERT_EQ(rows.size(), 2u) << "a header and the default row";
-  std::map<std::string, double> v;
-  for (std::size_t k = 1; k < rows[0].size(); ++k) v[rows[0][k]] = std::stod(rows[1][k]);
+  const mpsvv::ReferenceTable t = mpsvv::read_reference_table("flip_bucket/default_case.csv");
+  ASSERT_EQ(t.rows.size(), 1u) << "a header and the default row";
+  const auto v = [&](const char* column) { return t.column(column).front(); };
   const Geometry g;
-  EXPECT_EQ(v["h0_m"], kH0);
-  EXPECT_EQ(v["F0"], kF0);
-  EXPECT_EQ(v["R_m"], g.radius);
-  EXPECT_EQ(v["beta_deg"], g.beta_deg);
-  EXPECT_NEAR(v["h_pm_over_h0_centripetal"], flip_bucket::centripetal_h_pm_over_h0(kF0, kH0, g.radius), 1e-6);
-  EXPECT_NEAR(v["h_pm_over_h0_heller_eq13"], flip_bucket::heller_h_pm_over_h0(g.beta_deg, kF0), 1e-6);
-  EXPECT_NEAR(v["x_pm_heller_eq12"], flip_bucket::heller_x_pm_over_r_sin_beta(g.beta_deg), 1e-6);
+  EXPECT_EQ(v("h0_m"), kH0);
+  EXPECT_EQ(v("F0"), kF0);
+  EXPECT_EQ(v("R_m"), g.radius);
+  EXPECT_EQ(v("beta_deg"), g.beta_deg);
+  EXPECT_NEAR(v("h_pm_over_h0_centripetal"), flip_bucket::centripetal_h_pm_over_h0(kF0, kH0, g.radius), 1e-6);
+  EXPECT_NEAR(v("h_pm_over_h0_heller_eq13"), flip_bucket::heller_h_pm_over_h0(g.beta_deg, kF0), 1e-6);
+  EXPECT_NEAR(v("x_pm_heller_eq12"), flip_bucket::heller_x_pm_over_r_sin_beta(g.beta_deg), 1e-6);
 }
 
 // Model only what the scene requires: doubling the approach channel or the run time must change
@@ -443,9 +436,7 @@ TEST(FlipBucketSensitivity, sensitivity_n8) {
   r.check({"profile_change_time_x2", "max |h_p(2 T) - h_p(T)| / h_PM", profile_change(t), 0.02, mpsvv::Comparison::at_most, false, "", src});
   // The same peak against the centripetal estimate at the approach flow each run's bucket receives
   // (measured upstream of the bucket): what changes with the channel, if the bucket is right.
-  const auto at_approach = [](const Measured& x) {
-    return x.h_pm * kH0 / x.approach_depth / flip_bucket::centripetal_h_pm_over_h0(x.approach_froude, x.approach_depth, Geometry{}.radius);
-  };
+  const auto at_approach = [&](const Measured& x) { return h_pm_over_approach_depth(x) / centripetal_at_approach(x, base.geometry.radius); };
   r.check({"normalised_peak_change_approach_x2", "|q(2 L) / q(L) - 1|, q = (h_PM / h_a) / (1 + F_a^2 h_a / R), at the measured approach flow",
            std::abs(at_approach(b) / at_approach(a) - 1.0), 0.02, mpsvv::Comparison::at_most, false, "", src});
   r.metric("approach_depth_over_h0_base", a.approach_depth / kH0).metric("approach_depth_over_h0_approach_x2", b.approach_depth / kH0)

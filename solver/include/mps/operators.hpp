@@ -66,7 +66,10 @@ struct OperatorSupport {
 
   bool takes_part(Index j) const { return skip.empty() || !skip[j]; }
   const double* cached_weights(Index i) const { return pairs ? pairs->weights_for(kernel.radius(), i) : nullptr; }
-  std::span<const Index> candidates(Index i) const { return pairs ? pairs->of(i) : neighbours->of(i); }
+  // The table's pairs where it reaches r_e, else the whole list (a wider operator must not lose pairs).
+  std::span<const Index> candidates(Index i) const {
+    return pairs && kernel.radius() <= pairs->radius ? pairs->of(i) : neighbours->of(i);
+  }
 
   // Calls visit(j, r_ij, |r_ij|, w_ij) for every taking-part neighbour with w_ij > 0,
   // r_ij = x_j - x_i.
