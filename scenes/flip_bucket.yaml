@@ -27,6 +27,13 @@ boundaries:
   outflow: {min: [-0.52, -0.15], max: [0.35, 0.4]}
 numerics:
   l0: 0.005
+  # The mixed source's density weight at 0.1, ten times the solver's default (Tanaka & Masunaga 2010
+  # use 0.01-0.05): the through-flow carries the divergence source's volume error downstream, and at
+  # 0.01 the approach stream slows by 4-19 % over the channel, so the bucket's result depended on
+  # the channel length; at 0.1 the stream reaching the bucket is the same for a 0.3 and a 0.6 m
+  # channel (F_a 2.834 / 2.837; verification/flip_bucket/README.md). The original algorithm's
+  # density source ignores it.
+  source: {gamma: 0.1}
 probes:
   - {name: invert, type: wall_pressure, wall: bucket}
 output:

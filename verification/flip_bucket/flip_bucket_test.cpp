@@ -3,6 +3,7 @@
 // the pressure oscillation of the modified against the original algorithm.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -21,6 +22,8 @@ constexpr double kG = 9.81;
 
 struct Geometry {
   double beta_deg = 30.0, radius = 0.25, approach = 0.30, end_time = 0.8;
+  double window_start = -1.0;  // s, start of the averaging window; < 0: the second half of the run
+  double window() const { return window_start < 0.0 ? end_time / 2.0 : window_start; }
   double inflow_factor = 1.0;  // 1: V0 = F0 sqrt(g h0); the mutant halves it
 };
 
@@ -71,7 +74,9 @@ std::vector<std::string> all_overrides(const Case& c) {
 
 struct Measured {
   std::vector<double> Xp, head_mean, head_rms;  // per invert particle on the bucket, over the window
+  std::vector<double> head_se;                  // standard error of head_mean (batch means), m
   double h_pm = 0, x_pm = 0;                    // h_PM / h0 and X_PM of the time-mean profile
+  double h_pm_se = 0;                           // standard error of h_PM / h0 (batch means at the peak)
   double h_pm_first = 0, h_pm_second = 0;       // the same over each half of the window
   double discharge = 0;                         // m^2/s, outflow over the window
   double oscillation = 0;                       // mean RMS(h - mean h) / h0 on the bucket
@@ -93,15 +98,18 @@ double centripetal_at_approach(const Measured& m, double radius) {
   return m.approach_depth > 0 ? flip_bucket::centripetal_h_pm_over_h0(m.approach_froude, m.approach_depth, radius) : std::nan("");
 }
 
-// Peak of a profile over -1 <= X_p <= 0.
-void peak(const std::vector<double>& Xp, const std::vector<double>& h, double& h_max, double& x_at) {
+// Peak of a profile over -1 <= X_p <= 0; returns its index.
+std::size_t peak(const std::vector<double>& Xp, const std::vector<double>& h, double& h_max, double& x_at) {
   h_max = -1e300;
+  std::size_t at = 0;
   for (std::size_t k = 0; k < Xp.size(); ++k) {
     if (Xp[k] >= -1.0 && Xp[k] <= 0.0 && h[k] > h_max) {
       h_max = h[k];
       x_at = Xp[k];
+      at = k;
     }
   }
+  return at;
 }
 
 Measured simulate(const Case& c, const std::filesystem::path& out) {
@@ -113,7 +121,7 @@ Measured simulate(const Case& c, const std::filesystem::path& out) {
   mps::Simulation sim(scene);
   const double l0 = sim.constants().l0, rho = scene.fluid.density;
   const long initial_fluid = sim.particles().count(mps::Kind::fluid);
-  const double t0 = g.end_time / 2.0, tmid = 0.75 * g.end_time;  // window: the run's second half
+  const double t0 = g.window(), tmid = 0.5 * (t0 + g.end_time);  // the averaging window and its middle
 
   std::map<mps::Index, std::vector<double>> series;  // invert particle -> head samples
   std::map<mps::Index, double> xp_of;
@@ -207,27 +215,43 @@ Measured simulate(const Case& c, const std::filesystem::path& out) {
   m.discharge = double(sim.outflow_removed() - removed_start) * l0 * l0 / (sim.time() - t_start);
   std::vector<double> first, second;
   double osc = 0;
+  // The standard error of a time mean from kBatches batch means over the window (the invert head
+  // decorrelates within a few hundredths of a second, far shorter than a batch: a fifth of the window).
+  constexpr int kBatches = 5;
   for (const auto& [i, h] : series) {
     double mean = 0, a = 0, b = 0;
     int na = 0, nb = 0;
+    std::array<double, kBatches> batch{};
+    std::array<int, kBatches> nbatch{};
     for (std::size_t k = 0; k < h.size(); ++k) {
       mean += h[k];
       (sample_time[k] < tmid ? a : b) += h[k];
       ++(sample_time[k] < tmid ? na : nb);
+      const int j = std::min(kBatches - 1, static_cast<int>(kBatches * (sample_time[k] - t0) / (g.end_time - t0)));
+      batch[j] += h[k];
+      ++nbatch[j];
     }
     mean /= h.size();
     double var = 0;
     for (double v : h) var += (v - mean) * (v - mean);
+    double bvar = 0;
+    int nb_used = 0;
+    for (int j = 0; j < kBatches; ++j) {
+      if (nbatch[j] == 0) continue;
+      bvar += std::pow(batch[j] / nbatch[j] - mean, 2);
+      ++nb_used;
+    }
     m.Xp.push_back(xp_of[i]);
     m.head_mean.push_back(mean);
     m.head_rms.push_back(std::sqrt(var / h.size()));
+    m.head_se.push_back(nb_used > 1 ? std::sqrt(bvar / (nb_used - 1) / nb_used) : std::nan(""));
     first.push_back(a / std::max(na, 1));
     second.push_back(b / std::max(nb, 1));
     osc += std::sqrt(var / h.size()) / kH0;
   }
   m.oscillation = osc / series.size();
   double xa = 0;
-  peak(m.Xp, m.head_mean, m.h_pm, m.x_pm);
+  if (!m.Xp.empty()) m.h_pm_se = m.head_se[peak(m.Xp, m.head_mean, m.h_pm, m.x_pm)] / kH0;
   peak(m.Xp, first, m.h_pm_first, xa);
   peak(m.Xp, second, m.h_pm_second, xa);
   double e2 = 0;
@@ -284,7 +308,7 @@ mpsvv::CaseResult describe(const Case& c, const Measured& m) {
   mpsvv::CaseResult r("flip_bucket", c.name, c.tier);
   r.parameter("algorithm", c.algorithm).parameter("h0_over_l0", c.h0_over_l0).parameter("h0_m", kH0).parameter("F0", kF0)
       .parameter("beta_deg", g.beta_deg).parameter("R_m", g.radius).parameter("approach_m", g.approach)
-      .parameter("end_time_s", g.end_time).parameter("window_s", nlohmann::json::array({g.end_time / 2, g.end_time}))
+      .parameter("end_time_s", g.end_time).parameter("window_s", nlohmann::json::array({g.window(), g.end_time}))
       .parameter("scene", "scenes/flip_bucket.yaml").parameter("overrides", overrides_for(c));
   r.set("reference", {"Juon, R. & Hager, W.H. (2000) J. Hydraul. Eng. 126(11):837-845, eq. 15 of the seed",
                       "Heller, V., Hager, W.H. & Minor, H.-E. (2005) J. Hydraul. Eng. 131(5):347-355, eqs. 12-14 of the seed"});
@@ -315,7 +339,7 @@ mpsvv::CaseResult describe(const Case& c, const Measured& m) {
            false, "", "issue #5 band; reported (README.md)"});
   r.check({"h_pm_centripetal_factor", "max(r, 1/r), r = h_PM/h0 over 1 + F0^2 h0/R", std::max(ratio, 1.0 / ratio), kCentripetalFactor,
            mpsvv::Comparison::at_most, gated, "", "issue #5: within a factor 1.5 of the centripetal estimate"});
-  r.metric("h_pm_over_h0", m.h_pm).metric("x_pm", m.x_pm).metric("h_pm_heller_eq13", heller_h).metric("x_pm_heller_eq12", heller_x)
+  r.metric("h_pm_over_h0", m.h_pm).metric("h_pm_standard_error", m.h_pm_se).metric("x_pm", m.x_pm).metric("h_pm_heller_eq13", heller_h).metric("x_pm_heller_eq12", heller_x)
       .metric("h_pm_centripetal", centripetal).metric("h_pm_over_heller", m.h_pm / heller_h).metric("h_pm_over_centripetal", ratio)
       .metric("profile_rms_juon_hager", m.profile_rms).metric("discharge_m2_s", m.discharge).metric("discharge_target_m2_s", q)
       .metric("oscillation_over_h0", m.oscillation).metric("takeoff_speed_m_s", m.takeoff_speed)
@@ -330,10 +354,10 @@ mpsvv::CaseResult describe(const Case& c, const Measured& m) {
       .metric("h_pm_centripetal_at_approach", centripetal_at_approach(m, g.radius));
   std::vector<std::vector<double>> prof;
   for (std::size_t k = 0; k < m.Xp.size(); ++k) {
-    prof.push_back({m.Xp[k], m.head_mean[k] / kH0, m.head_rms[k] / kH0, (m.head_mean[k] - kH0) / (m.h_pm * kH0 - kH0),
-                    flip_bucket::juon_hager_profile(m.Xp[k])});
+    prof.push_back({m.Xp[k], m.head_mean[k] / kH0, m.head_rms[k] / kH0, m.head_se[k] / kH0,
+                    (m.head_mean[k] - kH0) / (m.h_pm * kH0 - kH0), flip_bucket::juon_hager_profile(m.Xp[k])});
   }
-  r.series("invert_profile", {"X_p", "h_p_over_h0", "h_p_rms_over_h0", "H_p", "H_p_juon_hager"}, prof);
+  r.series("invert_profile", {"X_p", "h_p_over_h0", "h_p_rms_over_h0", "h_p_standard_error_over_h0", "H_p", "H_p_juon_hager"}, prof);
   std::vector<std::vector<double>> nap;
   const double y_lip = g.radius * (1.0 - std::cos(g.beta_deg * std::numbers::pi / 180.0));
   for (std::size_t k = 0; k < m.nappe_x.size(); ++k) {
@@ -409,49 +433,92 @@ TEST(FlipBucketReference, DefaultCaseTableMatchesTheCorrelations) {
 }
 
 // Model only what the scene requires: doubling the approach channel or the run time must change
-// the peak head and the profile by less than 2 % (issue #5), so the shorter ones are used.
-TEST(FlipBucketSensitivity, sensitivity_n8) {
-  const Case base{"sensitivity_base", "modified", 8, "quick", {}};
+// the peak head and the profile by less than 2 % (issue #5), so the shorter ones are used. Each
+// change is reported with its noise (from the batch-mean standard errors of the two runs): a
+// change below about twice its noise is not resolved by the window. The quick case doubles both
+// with the quick window (0.4 s); the nightly one doubles the channel with an 8 times longer window,
+// which resolves the 2 % (the run time is covered there by the window's own two halves).
+void sensitivity(const std::string& name, const std::string& tier, const Geometry& g, bool double_time) {
+  const Case base{name + "_base", "modified", 8, tier, g};
   Case longer = base, later = base;
+  longer.name = name + "_approach_x2";
+  later.name = name + "_time_x2";
   longer.geometry.approach *= 2.0;
   // The window moves with the longer channel: the extra travel time L / V0 is added to the run.
-  longer.geometry.end_time += base.geometry.approach / speed();
+  longer.geometry.end_time += g.approach / speed();
+  if (g.window_start >= 0.0) longer.geometry.window_start += g.approach / speed();
   later.geometry.end_time *= 2.0;
+  if (g.window_start >= 0.0) later.geometry.window_start *= 2.0;
   const auto dir = mpsvv::results_dir() / "runs" / "flip_bucket";
-  const Measured a = simulate(base, dir / "sensitivity_base"), b = simulate(longer, dir / "sensitivity_approach_x2"),
-                 t = simulate(later, dir / "sensitivity_time_x2");
-  const auto profile_change = [&](const Measured& x) {
-    // Max over the bucket of |h_p(x) - h_p(base)| / h_PM(base), matched by particle order.
-    double worst = 0;
-    const std::size_t n = std::min(a.head_mean.size(), x.head_mean.size());
-    for (std::size_t k = 0; k < n; ++k) worst = std::max(worst, std::abs(x.head_mean[k] - a.head_mean[k]) / (a.h_pm * kH0));
-    return n ? worst : std::nan("");
+  const Measured a = simulate(base, dir / base.name), b = simulate(longer, dir / longer.name);
+  const Measured t = double_time ? simulate(later, dir / later.name) : Measured{};
+  // Profile changes against the base run, matched by particle order, over h_PM(base): the largest
+  // and the RMS over the bucket, and the noise the RMS carries (the RMS of the two runs' standard
+  // errors).
+  struct Change {
+    double max = 0, rms = 0, noise = 0;
   };
-  mpsvv::CaseResult r("flip_bucket", "sensitivity_n8", "quick");
-  r.parameter("h0_over_l0", 8).parameter("approach_m", base.geometry.approach).parameter("end_time_s", base.geometry.end_time);
-  const std::string src = "issue #5: doubling must change the result by < 2 %; reported (README.md)";
-  r.check({"peak_change_approach_x2", "|h_PM(2 L) / h_PM(L) - 1|", std::abs(b.h_pm / a.h_pm - 1.0), 0.02, mpsvv::Comparison::at_most, false, "", src});
-  r.check({"peak_change_time_x2", "|h_PM(2 T) / h_PM(T) - 1|", std::abs(t.h_pm / a.h_pm - 1.0), 0.02, mpsvv::Comparison::at_most, false, "", src});
-  r.check({"profile_change_approach_x2", "max |h_p(2 L) - h_p(L)| / h_PM", profile_change(b), 0.02, mpsvv::Comparison::at_most, false, "", src});
-  r.check({"profile_change_time_x2", "max |h_p(2 T) - h_p(T)| / h_PM", profile_change(t), 0.02, mpsvv::Comparison::at_most, false, "", src});
+  const auto profile_change = [&](const Measured& x) {
+    Change c;
+    const std::size_t n = std::min(a.head_mean.size(), x.head_mean.size());
+    if (n == 0) return Change{std::nan(""), std::nan(""), std::nan("")};
+    for (std::size_t k = 0; k < n; ++k) {
+      const double d = std::abs(x.head_mean[k] - a.head_mean[k]) / (a.h_pm * kH0);
+      c.max = std::max(c.max, d);
+      c.rms += d * d;
+      c.noise += (x.head_se[k] * x.head_se[k] + a.head_se[k] * a.head_se[k]) / std::pow(a.h_pm * kH0, 2);
+    }
+    c.rms = std::sqrt(c.rms / n);
+    c.noise = std::sqrt(c.noise / n);
+    return c;
+  };
+  const auto peak_noise = [&](const Measured& x) { return std::hypot(a.h_pm_se, x.h_pm_se) / a.h_pm; };
   // The same peak against the centripetal estimate at the approach flow each run's bucket receives
   // (measured upstream of the bucket): what changes with the channel, if the bucket is right.
-  const auto at_approach = [&](const Measured& x) { return h_pm_over_approach_depth(x) / centripetal_at_approach(x, base.geometry.radius); };
+  const auto at_approach = [&](const Measured& x) { return h_pm_over_approach_depth(x) / centripetal_at_approach(x, g.radius); };
+  mpsvv::CaseResult r("flip_bucket", name, tier);
+  r.parameter("h0_over_l0", 8).parameter("approach_m", g.approach).parameter("end_time_s", g.end_time)
+      .parameter("window_s", nlohmann::json::array({g.window(), g.end_time}));
+  const std::string src = "issue #5: doubling must change the result by < 2 %; reported (README.md)";
+  const auto report = [&](const std::string& what, const std::string& label, const Measured& x) {
+    const Change pc = profile_change(x);
+    r.check({"peak_change_" + what, "|h_PM(" + label + ") / h_PM - 1|", std::abs(x.h_pm / a.h_pm - 1.0), 0.02, mpsvv::Comparison::at_most,
+             false, "", src});
+    r.check({"profile_change_" + what, "max |h_p(" + label + ") - h_p| / h_PM", pc.max, 0.02, mpsvv::Comparison::at_most, false, "", src});
+    r.check({"profile_rms_change_" + what, "RMS over the bucket of |h_p(" + label + ") - h_p| / h_PM", pc.rms, 0.02,
+             mpsvv::Comparison::at_most, false, "", src});
+    r.metric("peak_change_noise_" + what, peak_noise(x)).metric("profile_change_noise_" + what, pc.noise);
+    r.metric("h_pm_" + what, x.h_pm).metric("h_pm_standard_error_" + what, x.h_pm_se).metric("profile_rms_" + what, x.profile_rms);
+    std::printf("%s %s: h_PM/h0 %.3f +- %.3f against %.3f +- %.3f (change %+.1f %% +- %.1f %%); profile change max %.3f, RMS %.3f, noise %.3f\n",
+                name.c_str(), what.c_str(), x.h_pm, x.h_pm_se, a.h_pm, a.h_pm_se, 100.0 * (x.h_pm / a.h_pm - 1.0), 100.0 * peak_noise(x),
+                pc.max, pc.rms, pc.noise);
+  };
+  report("approach_x2", "2 L", b);
+  if (double_time) report("time_x2", "2 T", t);
   r.check({"normalised_peak_change_approach_x2", "|q(2 L) / q(L) - 1|, q = (h_PM / h_a) / (1 + F_a^2 h_a / R), at the measured approach flow",
            std::abs(at_approach(b) / at_approach(a) - 1.0), 0.02, mpsvv::Comparison::at_most, false, "", src});
-  r.metric("approach_depth_over_h0_base", a.approach_depth / kH0).metric("approach_depth_over_h0_approach_x2", b.approach_depth / kH0)
+  r.metric("h_pm_base", a.h_pm).metric("h_pm_standard_error_base", a.h_pm_se).metric("profile_rms_base", a.profile_rms)
+      .metric("steadiness_base", std::abs(a.h_pm_first / a.h_pm_second - 1.0))
+      .metric("approach_depth_over_h0_base", a.approach_depth / kH0).metric("approach_depth_over_h0_approach_x2", b.approach_depth / kH0)
       .metric("approach_froude_base", a.approach_froude).metric("approach_froude_approach_x2", b.approach_froude)
       .metric("peak_over_centripetal_at_approach_base", at_approach(a)).metric("peak_over_centripetal_at_approach_x2", at_approach(b));
-  r.metric("h_pm_base", a.h_pm).metric("h_pm_approach_x2", b.h_pm).metric("h_pm_time_x2", t.h_pm)
-      .metric("profile_rms_base", a.profile_rms).metric("profile_rms_approach_x2", b.profile_rms).metric("profile_rms_time_x2", t.profile_rms);
   r.write(mpsvv::results_dir());
-  std::printf("sensitivity: h_PM/h0 base %.3f, approach x2 %.3f, time x2 %.3f; profile change %.3f / %.3f\n", a.h_pm, b.h_pm, t.h_pm,
-              profile_change(b), profile_change(t));
-  std::printf("approach flow: h_a/h0 %.3f / %.3f, F_a %.3f / %.3f; h_PM/h_a over 1 + F_a^2 h_a/R: %.3f / %.3f\n", a.approach_depth / kH0,
-              b.approach_depth / kH0, a.approach_froude, b.approach_froude, at_approach(a), at_approach(b));
+  std::printf("%s approach flow: h_a/h0 %.3f / %.3f, F_a %.3f / %.3f; h_PM/h_a over 1 + F_a^2 h_a/R: %.3f / %.3f\n", name.c_str(),
+              a.approach_depth / kH0, b.approach_depth / kH0, a.approach_froude, b.approach_froude, at_approach(a), at_approach(b));
   EXPECT_EQ(a.run.status, mps::RunStatus::finished);
   EXPECT_EQ(b.run.status, mps::RunStatus::finished);
-  EXPECT_EQ(t.run.status, mps::RunStatus::finished);
+  if (double_time) EXPECT_EQ(t.run.status, mps::RunStatus::finished);
+}
+
+TEST(FlipBucketSensitivity, sensitivity_n8) { sensitivity("sensitivity_n8", "quick", Geometry{}, true); }
+
+// The nightly one: run to 4 s, window from 0.8 s (8 times the quick window's 0.4 s, so the noise
+// of a change falls by about sqrt(8) = 2.8, from about 3 % to about 1 %).
+TEST(FlipBucketSensitivity, sensitivity_long_n8) {
+  Geometry g;
+  g.end_time = 4.0;
+  g.window_start = 0.8;
+  sensitivity("sensitivity_long_n8", "nightly", g, false);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 # Speed against accuracy on the flip bucket, nightly: h0/l0 = 8, 12 and 20, Courant 0.1 and 0.2,
 # the modified and the original algorithm, and at h0/l0 = 20 the AMG-CG solver and a tolerance of
-# 1e-4, and the source's density weight gamma = 0.05 at each resolution. 17 runs, about 50 min of
+# 1e-4, and the source's density weight gamma = 0.05 and 0.1 at each resolution. 20 runs, about 60 min of
 # one core (each h0/l0 = 20 run some 4-6 min). The quick subset is flip_bucket_quick.yaml; the
 # metrics are verification/campaigns/metrics/flip_bucket.yaml.
 name: tradeoff_flip_bucket
@@ -9,6 +9,9 @@ scene: scenes/flip_bucket.yaml
 tier: nightly
 unstable_is_a_result: true          # a setting that blows up (named) is a finding of the trade
 set:
+  # The points were first measured with the solver's default density weight 0.01 (README.md), and
+  # keep it; the scene's own 0.1 (scenes/flip_bucket.yaml) is a point of its own below.
+  numerics.source.gamma: 0.01
   output.frame_interval: 10.0       # s: no frames but the first and last
   output.probe_interval: 0.001      # s: about every second step at h0/l0 = 8 (the invert head is noisy)
 grid:
@@ -29,6 +32,10 @@ points:
   - {id: n8_C0.1_mod_gamma0.05, set: {numerics.l0: 0.005, numerics.courant: 0.1, numerics.algorithm: modified, numerics.source.gamma: 0.05}}
   - {id: n12_C0.1_mod_gamma0.05, set: {numerics.l0: 0.0033333333, numerics.courant: 0.1, numerics.algorithm: modified, numerics.source.gamma: 0.05}}
   - {id: n20_C0.1_mod_gamma0.05, set: {numerics.l0: 0.002, numerics.courant: 0.1, numerics.algorithm: modified, numerics.source.gamma: 0.05}}
+  # the scene's own weight, 10x the default (scenes/flip_bucket.yaml)
+  - {id: n8_C0.1_mod_gamma0.1, set: {numerics.l0: 0.005, numerics.courant: 0.1, numerics.algorithm: modified, numerics.source.gamma: 0.1}}
+  - {id: n12_C0.1_mod_gamma0.1, set: {numerics.l0: 0.0033333333, numerics.courant: 0.1, numerics.algorithm: modified, numerics.source.gamma: 0.1}}
+  - {id: n20_C0.1_mod_gamma0.1, set: {numerics.l0: 0.002, numerics.courant: 0.1, numerics.algorithm: modified, numerics.source.gamma: 0.1}}
 include: [verification/campaigns/metrics/flip_bucket.yaml]   # the invert metrics, defined once
 metrics:
   - {use: h_pm_error_centripetal}
