@@ -34,7 +34,8 @@ struct Case {
   std::string tier;
   Geometry geometry;
   bool mutant = false;
-  std::vector<std::string> mutation;  // extra overrides of a mutant
+  std::vector<std::string> mutation;  // extra overrides: a mutant's, or a case's own solver
+  std::string must_fail;              // a mutant: the gated check that must catch it
 };
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
@@ -309,7 +310,7 @@ mpsvv::CaseResult describe(const Case& c, const Measured& m) {
   r.parameter("algorithm", c.algorithm).parameter("h0_over_l0", c.h0_over_l0).parameter("h0_m", kH0).parameter("F0", kF0)
       .parameter("beta_deg", g.beta_deg).parameter("R_m", g.radius).parameter("approach_m", g.approach)
       .parameter("end_time_s", g.end_time).parameter("window_s", nlohmann::json::array({g.window(), g.end_time}))
-      .parameter("scene", "scenes/flip_bucket.yaml").parameter("overrides", overrides_for(c));
+      .parameter("scene", "scenes/flip_bucket.yaml").parameter("overrides", all_overrides(c));
   r.set("reference", {"Juon, R. & Hager, W.H. (2000) J. Hydraul. Eng. 126(11):837-845, eq. 15 of the seed",
                       "Heller, V., Hager, W.H. & Minor, H.-E. (2005) J. Hydraul. Eng. 131(5):347-355, eqs. 12-14 of the seed"});
   r.set("status", mps::to_string(m.run.status)).set("message", m.run.message);
@@ -326,10 +327,11 @@ mpsvv::CaseResult describe(const Case& c, const Measured& m) {
            mpsvv::Comparison::at_least, gated, "", "a finished run"});
   r.check({"particle_balance", "|created - removed - (held - initial)|, particles", double(std::labs(m.balance_error)), 0.0,
            mpsvv::Comparison::at_most, true, "", "exact bookkeeping"});
-  // Reported, not gated (documented discrepancies, README.md): the domain is still filling in
-  // the window (2-4 % of q), and the invert's time mean is noise-limited at these resolutions.
+  // Gated for the modified algorithm: with the scene's gamma = 0.1 the outflow is within 0.5-1.5 %
+  // of q at h0/l0 = 8-20 (README.md); a halved inflow velocity (mutant_half_inflow) fails it.
   r.check({"discharge_error", "|outflow discharge over the window / (h0 V0) - 1|", std::abs(m.discharge / q - 1.0), kSteadyBound,
-           mpsvv::Comparison::at_most, false, "", "issue #5 band; reported (README.md)"});
+           mpsvv::Comparison::at_most, gated, "", "issue #5 band (README.md)"});
+  // Reported, not gated: the invert's time mean is noise-limited at these window lengths (README.md).
   r.check({"invert_pressure_steadiness", "|h_PM first half / second half of the window - 1|",
            std::abs(m.h_pm_first / m.h_pm_second - 1.0), kSteadyBound, mpsvv::Comparison::at_most, false, "",
            "issue #5 band; reported (README.md)"});
@@ -386,17 +388,27 @@ TEST_P(FlipBucket, InvertPressureAgainstCorrelations) {
               m.approach_depth / kH0, m.approach_speed / speed(), m.approach_froude,
               h_pm_over_approach_depth(m), centripetal_at_approach(m, c.geometry.radius));
   if (c.mutant) {
-    EXPECT_FALSE(r.passed()) << "the checks did not catch the mutant " << c.name;
+    bool caught = false;
+    for (const auto& check : r.json()["checks"]) caught = caught || (check["name"] == c.must_fail && check["gated"].get<bool>() && !check["passed"].get<bool>());
+    EXPECT_TRUE(caught) << "the check " << c.must_fail << " did not catch the mutant " << c.name << ": " << r.json()["checks"].dump(1);
     return;
   }
   r.write(mpsvv::results_dir());
   EXPECT_TRUE(r.passed()) << r.json()["checks"].dump(1);
 }
 
+// The beta/R sweep runs twice as long as the default case (window 0.8-1.6 s): in 0.4-0.8 s the
+// taller buckets were still filling (discharge 5-22 % low, README.md).
 Geometry sweep(double beta, double radius) {
   Geometry g;
   g.beta_deg = beta;
   g.radius = radius;
+  g.end_time = 1.6;
+  return g;
+}
+Geometry half_inflow() {
+  Geometry g;
+  g.inflow_factor = 0.5;
   return g;
 }
 
@@ -406,9 +418,15 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"original_n8", "original", 8, "quick", {}},
                       // The seed's eq. 10 removed (one-row walls judged with the fluid's beta): the invert
                       // is taken for free surface and the centripetal check must fail.
-                      Case{"mutant_wall_beta", "modified", 8, "quick", {}, true, {"numerics.free_surface.wall_beta_factor=1.0"}},
+                      // (It blows up within the first steps.)
+                      Case{"mutant_wall_beta", "modified", 8, "quick", {}, true, {"numerics.free_surface.wall_beta_factor=1.0"}, "run_finished"},
+                      // Half the inflow velocity against references at F0 = 3: the discharge check must catch it
+                      // (the centripetal factor-1.5 band does not: README.md).
+                      Case{"mutant_half_inflow", "modified", 8, "quick", half_inflow(), true, {}, "discharge_error"},
                       Case{"modified_n10", "modified", 10, "nightly", {}}, Case{"modified_n20", "modified", 20, "nightly", {}},
-                      Case{"modified_n40", "modified", 40, "nightly", {}}, Case{"original_n20", "original", 20, "nightly", {}},
+                      // AMG-CG: the same pressure to the solver tolerance as CG-Jacobi (issue #8's check), and
+                      // about twice as fast from h0/l0 = 20 up (measured there: 28.5 against 52.5 s for 0.12 s of flow).
+                      Case{"modified_n40", "modified", 40, "nightly", {}, false, {"numerics.solver.type=amg_cg"}}, Case{"original_n20", "original", 20, "nightly", {}},
                       Case{"sweep_beta20_R025", "modified", 10, "nightly", sweep(20, 0.25)},
                       Case{"sweep_beta40_R025", "modified", 10, "nightly", sweep(40, 0.25)},
                       Case{"sweep_beta20_R040", "modified", 10, "nightly", sweep(20, 0.40)},
@@ -436,89 +454,94 @@ TEST(FlipBucketReference, DefaultCaseTableMatchesTheCorrelations) {
 // the peak head and the profile by less than 2 % (issue #5), so the shorter ones are used. Each
 // change is reported with its noise (from the batch-mean standard errors of the two runs): a
 // change below about twice its noise is not resolved by the window. The quick case doubles both
-// with the quick window (0.4 s); the nightly one doubles the channel with an 8 times longer window,
-// which resolves the 2 % (the run time is covered there by the window's own two halves).
-void sensitivity(const std::string& name, const std::string& tier, const Geometry& g, bool double_time) {
-  const Case base{name + "_base", "modified", 8, tier, g};
-  Case longer = base, later = base;
-  longer.name = name + "_approach_x2";
-  later.name = name + "_time_x2";
-  longer.geometry.approach *= 2.0;
-  // The window moves with the longer channel: the extra travel time L / V0 is added to the run.
-  longer.geometry.end_time += g.approach / speed();
-  if (g.window_start >= 0.0) longer.geometry.window_start += g.approach / speed();
-  later.geometry.end_time *= 2.0;
-  if (g.window_start >= 0.0) later.geometry.window_start *= 2.0;
+// with the quick window (0.4 s); the nightly one doubles the channel twice (L, 2 L, 4 L) with an
+// 8 times longer window, which resolves 2 % (the run time is covered there by the window's halves).
+void sensitivity(const std::string& name, const std::string& tier, const Geometry& g, bool double_time, int approach_doublings) {
   const auto dir = mpsvv::results_dir() / "runs" / "flip_bucket";
-  const Measured a = simulate(base, dir / base.name), b = simulate(longer, dir / longer.name);
-  const Measured t = double_time ? simulate(later, dir / later.name) : Measured{};
-  // Profile changes against the base run, matched by particle order, over h_PM(base): the largest
-  // and the RMS over the bucket, and the noise the RMS carries (the RMS of the two runs' standard
-  // errors).
+  const auto run_with = [&](const std::string& suffix, double approach_factor, double time_factor) {
+    Case c{name + "_" + suffix, "modified", 8, tier, g};
+    // The window moves with a longer channel: its extra travel time is added to the run.
+    const double extra = (approach_factor - 1.0) * g.approach / speed();
+    c.geometry.approach *= approach_factor;
+    c.geometry.end_time = g.end_time * time_factor + extra;
+    if (g.window_start >= 0.0) c.geometry.window_start = g.window_start * time_factor + extra;
+    return simulate(c, dir / c.name);
+  };
+  std::vector<Measured> chain{run_with("base", 1.0, 1.0)};  // approach L, 2 L, 4 L, ...
+  for (int k = 1; k <= approach_doublings; ++k) chain.push_back(run_with("approach_x" + std::to_string(1 << k), double(1 << k), 1.0));
+  const Measured later = double_time ? run_with("time_x2", 1.0, 2.0) : Measured{};
+  // Profile change of x against ref, matched by particle order, over h_PM(ref): the largest and
+  // the RMS over the bucket, and the noise the RMS carries (the RMS of the two standard errors).
   struct Change {
     double max = 0, rms = 0, noise = 0;
   };
-  const auto profile_change = [&](const Measured& x) {
+  const auto profile_change = [](const Measured& ref, const Measured& x) {
     Change c;
-    const std::size_t n = std::min(a.head_mean.size(), x.head_mean.size());
+    const std::size_t n = std::min(ref.head_mean.size(), x.head_mean.size());
     if (n == 0) return Change{std::nan(""), std::nan(""), std::nan("")};
+    const double scale = ref.h_pm * kH0;
     for (std::size_t k = 0; k < n; ++k) {
-      const double d = std::abs(x.head_mean[k] - a.head_mean[k]) / (a.h_pm * kH0);
+      const double d = std::abs(x.head_mean[k] - ref.head_mean[k]) / scale;
       c.max = std::max(c.max, d);
       c.rms += d * d;
-      c.noise += (x.head_se[k] * x.head_se[k] + a.head_se[k] * a.head_se[k]) / std::pow(a.h_pm * kH0, 2);
+      c.noise += (x.head_se[k] * x.head_se[k] + ref.head_se[k] * ref.head_se[k]) / (scale * scale);
     }
     c.rms = std::sqrt(c.rms / n);
     c.noise = std::sqrt(c.noise / n);
     return c;
   };
-  const auto peak_noise = [&](const Measured& x) { return std::hypot(a.h_pm_se, x.h_pm_se) / a.h_pm; };
-  // The same peak against the centripetal estimate at the approach flow each run's bucket receives
+  // The peak against the centripetal estimate at the approach flow each run's bucket receives
   // (measured upstream of the bucket): what changes with the channel, if the bucket is right.
   const auto at_approach = [&](const Measured& x) { return h_pm_over_approach_depth(x) / centripetal_at_approach(x, g.radius); };
   mpsvv::CaseResult r("flip_bucket", name, tier);
   r.parameter("h0_over_l0", 8).parameter("approach_m", g.approach).parameter("end_time_s", g.end_time)
-      .parameter("window_s", nlohmann::json::array({g.window(), g.end_time}));
+      .parameter("window_s", nlohmann::json::array({g.window(), g.end_time})).parameter("approach_doublings", approach_doublings);
   const std::string src = "issue #5: doubling must change the result by < 2 %; reported (README.md)";
-  const auto report = [&](const std::string& what, const std::string& label, const Measured& x) {
-    const Change pc = profile_change(x);
-    r.check({"peak_change_" + what, "|h_PM(" + label + ") / h_PM - 1|", std::abs(x.h_pm / a.h_pm - 1.0), 0.02, mpsvv::Comparison::at_most,
-             false, "", src});
-    r.check({"profile_change_" + what, "max |h_p(" + label + ") - h_p| / h_PM", pc.max, 0.02, mpsvv::Comparison::at_most, false, "", src});
-    r.check({"profile_rms_change_" + what, "RMS over the bucket of |h_p(" + label + ") - h_p| / h_PM", pc.rms, 0.02,
+  const auto report = [&](const std::string& what, const std::string& label, const Measured& ref, const Measured& x) {
+    const Change pc = profile_change(ref, x);
+    const double noise = std::hypot(ref.h_pm_se, x.h_pm_se) / ref.h_pm;
+    r.check({"peak_change_" + what, "|ratio of h_PM - 1|, " + label, std::abs(x.h_pm / ref.h_pm - 1.0), 0.02, mpsvv::Comparison::at_most, false, "", src});
+    r.check({"profile_change_" + what, "max |difference of h_p, " + label + "| / h_PM", pc.max, 0.02, mpsvv::Comparison::at_most, false, "", src});
+    r.check({"profile_rms_change_" + what, "RMS over the bucket of the difference of h_p, " + label + ", / h_PM", pc.rms, 0.02,
              mpsvv::Comparison::at_most, false, "", src});
-    r.metric("peak_change_noise_" + what, peak_noise(x)).metric("profile_change_noise_" + what, pc.noise);
-    r.metric("h_pm_" + what, x.h_pm).metric("h_pm_standard_error_" + what, x.h_pm_se).metric("profile_rms_" + what, x.profile_rms);
+    r.check({"normalised_peak_change_" + what, "|q ratio - 1|, q = (h_PM / h_a) / (1 + F_a^2 h_a / R) at the measured approach flow, " + label,
+             std::abs(at_approach(x) / at_approach(ref) - 1.0), 0.02, mpsvv::Comparison::at_most, false, "", src});
+    r.metric("peak_change_noise_" + what, noise).metric("profile_change_noise_" + what, pc.noise);
     std::printf("%s %s: h_PM/h0 %.3f +- %.3f against %.3f +- %.3f (change %+.1f %% +- %.1f %%); profile change max %.3f, RMS %.3f, noise %.3f\n",
-                name.c_str(), what.c_str(), x.h_pm, x.h_pm_se, a.h_pm, a.h_pm_se, 100.0 * (x.h_pm / a.h_pm - 1.0), 100.0 * peak_noise(x),
+                name.c_str(), what.c_str(), x.h_pm, x.h_pm_se, ref.h_pm, ref.h_pm_se, 100.0 * (x.h_pm / ref.h_pm - 1.0), 100.0 * noise,
                 pc.max, pc.rms, pc.noise);
   };
-  report("approach_x2", "2 L", b);
-  if (double_time) report("time_x2", "2 T", t);
-  r.check({"normalised_peak_change_approach_x2", "|q(2 L) / q(L) - 1|, q = (h_PM / h_a) / (1 + F_a^2 h_a / R), at the measured approach flow",
-           std::abs(at_approach(b) / at_approach(a) - 1.0), 0.02, mpsvv::Comparison::at_most, false, "", src});
-  r.metric("h_pm_base", a.h_pm).metric("h_pm_standard_error_base", a.h_pm_se).metric("profile_rms_base", a.profile_rms)
-      .metric("steadiness_base", std::abs(a.h_pm_first / a.h_pm_second - 1.0))
-      .metric("approach_depth_over_h0_base", a.approach_depth / kH0).metric("approach_depth_over_h0_approach_x2", b.approach_depth / kH0)
-      .metric("approach_froude_base", a.approach_froude).metric("approach_froude_approach_x2", b.approach_froude)
-      .metric("peak_over_centripetal_at_approach_base", at_approach(a)).metric("peak_over_centripetal_at_approach_x2", at_approach(b));
+  const auto record = [&](const std::string& what, const Measured& x) {
+    r.metric("h_pm_" + what, x.h_pm).metric("h_pm_standard_error_" + what, x.h_pm_se).metric("profile_rms_" + what, x.profile_rms)
+        .metric("steadiness_" + what, std::abs(x.h_pm_first / x.h_pm_second - 1.0))
+        .metric("approach_depth_over_h0_" + what, x.approach_depth / kH0).metric("approach_froude_" + what, x.approach_froude)
+        .metric("peak_over_centripetal_at_approach_" + what, at_approach(x));
+    std::printf("%s %s: approach flow h_a/h0 %.3f, F_a %.3f; h_PM/h_a over 1 + F_a^2 h_a/R %.3f; halves of the window %.3f / %.3f\n",
+                name.c_str(), what.c_str(), x.approach_depth / kH0, x.approach_froude, at_approach(x), x.h_pm_first, x.h_pm_second);
+    EXPECT_EQ(x.run.status, mps::RunStatus::finished) << what;
+  };
+  record("base", chain[0]);
+  for (int k = 1; k <= approach_doublings; ++k) {
+    const std::string what = "approach_x" + std::to_string(1 << k);
+    record(what, chain[k]);
+    report(what, std::to_string(1 << k) + " L against " + (k == 1 ? std::string("L") : std::to_string(1 << (k - 1)) + " L"), chain[k - 1], chain[k]);
+  }
+  if (double_time) {
+    record("time_x2", later);
+    report("time_x2", "2 T against T", chain[0], later);
+  }
   r.write(mpsvv::results_dir());
-  std::printf("%s approach flow: h_a/h0 %.3f / %.3f, F_a %.3f / %.3f; h_PM/h_a over 1 + F_a^2 h_a/R: %.3f / %.3f\n", name.c_str(),
-              a.approach_depth / kH0, b.approach_depth / kH0, a.approach_froude, b.approach_froude, at_approach(a), at_approach(b));
-  EXPECT_EQ(a.run.status, mps::RunStatus::finished);
-  EXPECT_EQ(b.run.status, mps::RunStatus::finished);
-  if (double_time) EXPECT_EQ(t.run.status, mps::RunStatus::finished);
 }
 
-TEST(FlipBucketSensitivity, sensitivity_n8) { sensitivity("sensitivity_n8", "quick", Geometry{}, true); }
+TEST(FlipBucketSensitivity, sensitivity_n8) { sensitivity("sensitivity_n8", "quick", Geometry{}, true, 1); }
 
 // The nightly one: run to 4 s, window from 0.8 s (8 times the quick window's 0.4 s, so the noise
-// of a change falls by about sqrt(8) = 2.8, from about 3 % to about 1 %).
+// of a change falls by about sqrt(8) = 2.8, from about 3 % to about 1 %), channels 0.3, 0.6, 1.2 m.
 TEST(FlipBucketSensitivity, sensitivity_long_n8) {
   Geometry g;
   g.end_time = 4.0;
   g.window_start = 0.8;
-  sensitivity("sensitivity_long_n8", "nightly", g, false);
+  sensitivity("sensitivity_long_n8", "nightly", g, false, 2);
 }
 
 }  // namespace
