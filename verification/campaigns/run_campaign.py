@@ -33,7 +33,12 @@ def main():
                     help="the mps binary (default: $MPS_BIN or build/release/bin/mps)")
     ap.add_argument("--dry-run", "-n", action="store_true", help="show what would run")
     ap.add_argument("snakemake_args", nargs="*", help="after --: passed to snakemake as they are")
-    args = ap.parse_args()
+    # Everything after "--" goes to snakemake as it is (e.g. a point's results file as a target).
+    # argparse alone would reject it when an option stands between the campaign file and "--".
+    argv = sys.argv[1:]
+    passed_on = argv[argv.index("--") + 1:] if "--" in argv else []
+    args = ap.parse_args(argv[:argv.index("--")] if "--" in argv else argv)
+    args.snakemake_args += passed_on
 
     if not os.access(args.mps, os.X_OK):
         print(f"campaign: no mps binary at {args.mps} (build it, or give --mps / $MPS_BIN)", file=sys.stderr)
