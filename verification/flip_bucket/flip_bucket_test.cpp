@@ -216,8 +216,9 @@ Measured simulate(const Case& c, const std::filesystem::path& out) {
   m.discharge = double(sim.outflow_removed() - removed_start) * l0 * l0 / (sim.time() - t_start);
   std::vector<double> first, second;
   double osc = 0;
-  // The standard error of a time mean from kBatches batch means over the window (the invert head
-  // decorrelates within a few hundredths of a second, far shorter than a batch: a fifth of the window).
+  // The standard error of a time mean from kBatches batch means over the window. The invert head
+  // decorrelates within milliseconds (1/e time 1.4 ms at h0/l0 = 8, measured on modified_n8), far
+  // shorter than a batch (a fifth of the window); batch means also carry any slower drift.
   constexpr int kBatches = 5;
   for (const auto& [i, h] : series) {
     double mean = 0, a = 0, b = 0;
