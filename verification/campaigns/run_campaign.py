@@ -36,9 +36,9 @@ def main():
     # Everything after "--" goes to snakemake as it is (e.g. a point's results file as a target).
     # argparse alone would reject it when an option stands between the campaign file and "--".
     argv = sys.argv[1:]
-    passed_on = argv[argv.index("--") + 1:] if "--" in argv else []
-    args = ap.parse_args(argv[:argv.index("--")] if "--" in argv else argv)
-    args.snakemake_args += passed_on
+    cut = argv.index("--") if "--" in argv else len(argv)
+    args = ap.parse_args(argv[:cut])
+    args.snakemake_args += argv[cut + 1:]
 
     if not os.access(args.mps, os.X_OK):
         print(f"campaign: no mps binary at {args.mps} (build it, or give --mps / $MPS_BIN)", file=sys.stderr)

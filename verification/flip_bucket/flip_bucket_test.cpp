@@ -3,7 +3,7 @@
 // the pressure oscillation of the modified against the original algorithm.
 #include <gtest/gtest.h>
 
-#include <array>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -113,6 +113,23 @@ std::size_t peak(const std::vector<double>& Xp, const std::vector<double>& h, do
   return at;
 }
 
+// Means of the samples h (taken at times t) over n equal batches of the window [t0, t1]; a batch
+// without samples has mean 0 and count 0.
+struct Batches {
+  std::vector<double> mean;
+  std::vector<int> count;
+};
+Batches batch_means(const std::vector<double>& h, const std::vector<double>& t, double t0, double t1, int n) {
+  Batches b{std::vector<double>(n, 0.0), std::vector<int>(n, 0)};
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    const int j = std::clamp(static_cast<int>(n * (t[k] - t0) / (t1 - t0)), 0, n - 1);
+    b.mean[j] += h[k];
+    ++b.count[j];
+  }
+  for (int j = 0; j < n; ++j) b.mean[j] /= std::max(b.count[j], 1);
+  return b;
+}
+
 Measured simulate(const Case& c, const std::filesystem::path& out) {
   const Geometry& g = c.geometry;
   const double beta = g.beta_deg * std::numbers::pi / 180.0, rsb = g.radius * std::sin(beta);
@@ -122,7 +139,7 @@ Measured simulate(const Case& c, const std::filesystem::path& out) {
   mps::Simulation sim(scene);
   const double l0 = sim.constants().l0, rho = scene.fluid.density;
   const long initial_fluid = sim.particles().count(mps::Kind::fluid);
-  const double t0 = g.window(), tmid = 0.5 * (t0 + g.end_time);  // the averaging window and its middle
+  const double t0 = g.window();  // the averaging window is [t0, end_time]
 
   std::map<mps::Index, std::vector<double>> series;  // invert particle -> head samples
   std::map<mps::Index, double> xp_of;
@@ -221,34 +238,25 @@ Measured simulate(const Case& c, const std::filesystem::path& out) {
   // shorter than a batch (a fifth of the window); batch means also carry any slower drift.
   constexpr int kBatches = 5;
   for (const auto& [i, h] : series) {
-    double mean = 0, a = 0, b = 0;
-    int na = 0, nb = 0;
-    std::array<double, kBatches> batch{};
-    std::array<int, kBatches> nbatch{};
-    for (std::size_t k = 0; k < h.size(); ++k) {
-      mean += h[k];
-      (sample_time[k] < tmid ? a : b) += h[k];
-      ++(sample_time[k] < tmid ? na : nb);
-      const int j = std::min(kBatches - 1, static_cast<int>(kBatches * (sample_time[k] - t0) / (g.end_time - t0)));
-      batch[j] += h[k];
-      ++nbatch[j];
-    }
+    double mean = 0;
+    for (double v : h) mean += v;
     mean /= h.size();
     double var = 0;
     for (double v : h) var += (v - mean) * (v - mean);
+    const Batches halves = batch_means(h, sample_time, t0, g.end_time, 2), batches = batch_means(h, sample_time, t0, g.end_time, kBatches);
     double bvar = 0;
     int nb_used = 0;
     for (int j = 0; j < kBatches; ++j) {
-      if (nbatch[j] == 0) continue;
-      bvar += std::pow(batch[j] / nbatch[j] - mean, 2);
+      if (batches.count[j] == 0) continue;
+      bvar += std::pow(batches.mean[j] - mean, 2);
       ++nb_used;
     }
     m.Xp.push_back(xp_of[i]);
     m.head_mean.push_back(mean);
     m.head_rms.push_back(std::sqrt(var / h.size()));
     m.head_se.push_back(nb_used > 1 ? std::sqrt(bvar / (nb_used - 1) / nb_used) : std::nan(""));
-    first.push_back(a / std::max(na, 1));
-    second.push_back(b / std::max(nb, 1));
+    first.push_back(halves.mean[0]);
+    second.push_back(halves.mean[1]);
     osc += std::sqrt(var / h.size()) / kH0;
   }
   m.oscillation = osc / series.size();
