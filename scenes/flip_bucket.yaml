@@ -23,7 +23,11 @@ geometry:
   fluid:
     - block: {min: [-0.425, 0.0], max: [-0.125, 0.04], velocity: [1.8792, 0.0]}
 boundaries:
-  inflow: {x: -0.425, y_min: 0.0, depth: 0.04, velocity: 1.8792, layers: 3}
+  # Each entering particle's height is jittered by up to 0.1 l0 (seeded): a square lattice would
+  # enter otherwise and keep its rows for about 1 m, so the bucket's answer depended on the channel
+  # length (-4.9 % from 0.3 to 0.6 m). With 0.1 the same doubling moves h_PM by +0.2 +- 0.5 %; 0.05
+  # leaves -2.6 %, 0.2 slows the stream (verification/flip_bucket/README.md, the jitter scan).
+  inflow: {x: -0.425, y_min: 0.0, depth: 0.04, velocity: 1.8792, layers: 3, jitter: 0.1, seed: 1}
   outflow: {min: [-0.52, -0.15], max: [0.35, 0.4]}
 numerics:
   l0: 0.005

@@ -32,6 +32,19 @@ inline double heller_profile(double x_over_x_pm) {
 // centripetal pressure of about rho V0^2 h0 / R, so h_PM / h0 ~ 1 + F0^2 h0 / R.
 inline double centripetal_h_pm_over_h0(double F0, double h0, double R) { return 1.0 + F0 * F0 * h0 / R; }
 
+// The friction an approach stream feels, from its depth h (m) and speed V (m/s) measured at two
+// distances x1 < x2 (m) from the inflow of a 2D (infinitely wide) channel, where the hydraulic
+// radius is the depth: the friction slope S_f = -dE/dx with the specific energy E = h + V^2 / (2 g)
+// (a horizontal bed), and Manning's n = h^(2/3) S_f^(1/2) / V (SI, s m^-1/3) at the two sections'
+// mean h and V (Chow 1959, Open-Channel Hydraulics, ch. 5 and 9). A smooth flume has n of about
+// 0.009-0.010. A stream that gains energy has no n: NaN.
+inline double friction_slope(double h1, double V1, double h2, double V2, double x1, double x2, double g) {
+  return -((h2 + V2 * V2 / (2.0 * g)) - (h1 + V1 * V1 / (2.0 * g))) / (x2 - x1);
+}
+inline double manning_n(double friction_slope, double h, double V) {
+  return friction_slope > 0.0 ? std::pow(h, 2.0 / 3.0) * std::sqrt(friction_slope) / V : std::nan("");
+}
+
 // A ballistic nappe from (x0, y0) with take-off speed V and angle theta (rad) under gravity g.
 inline double ballistic_y(double x, double x0, double y0, double V, double theta, double g) {
   const double dx = x - x0;

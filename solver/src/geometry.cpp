@@ -268,11 +268,25 @@ std::vector<Vec2> discretise_wall(const WallSpec& wall, double l0, bool* closed_
   return pts;
 }
 
-std::vector<Vec2> inflow_layer(const InflowSpec& inflow, double l0, double x) {
-  std::vector<Vec2> layer;
+namespace {
+// SplitMix64's finaliser (Steele, Lea & Flood 2014): a well-mixed 64-bit hash, to [0, 1).
+double unit_hash(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (a * 0x100000001B3ull + b + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
+}
+}  // namespace
+
+std::vector<Vec2> inflow_layer(const InflowSpec& inflow, double l0, double x, long layer) {
+  std::vector<Vec2> points;
   const int n = static_cast<int>(std::lround(inflow.depth / l0));
-  for (int k = 1; k <= n; ++k) layer.emplace_back(x, inflow.y_min + k * l0);
-  return layer;
+  for (int k = 1; k <= n; ++k) {
+    const double dy = inflow.jitter == 0.0 ? 0.0 : inflow.jitter * l0 * (2.0 * unit_hash(inflow.seed, static_cast<std::uint64_t>(layer), k) - 1.0);
+    points.emplace_back(x, inflow.y_min + k * l0 + dy);
+  }
+  return points;
 }
 
 double estimate_particle_count(const Scene& scene) {
@@ -416,7 +430,7 @@ InitialState build_initial_state(const Scene& scene) {
   // give the number density its support.
   if (const auto& in = scene.boundaries.inflow) {
     for (int m = 0; m <= in->layers; ++m) {
-      for (const Vec2& x : inflow_layer(*in, l0, in->x - m * l0)) P.add(x, Kind::inflow, Vec2(in->velocity, 0.0));
+      for (const Vec2& x : inflow_layer(*in, l0, in->x - m * l0, m)) P.add(x, Kind::inflow, Vec2(in->velocity, 0.0));
     }
   }
   if (P.count(Kind::fluid) == 0 && !scene.boundaries.inflow) throw SceneError(file + ": geometry.fluid: the fluid blocks hold no particle at l0 = " + std::to_string(l0));

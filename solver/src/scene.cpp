@@ -583,6 +583,11 @@ Scene parse_scene(const std::string& text, const std::string& source_name, const
       const long layers = in.integer("layers", 3, 1);
       if (layers > 20) in.fail(in.node()["layers"], in.key_path("layers"), "at most 20 layers (they only fill the kernel's support)");
       spec.layers = static_cast<int>(layers);
+      spec.jitter = in.number("jitter", 0.0);
+      // Below half a spacing, neighbouring rows cannot swap or meet (l0 - 2 jitter l0 > 0).
+      if (!(spec.jitter >= 0.0 && spec.jitter < 0.5)) in.fail(in.node()["jitter"], in.key_path("jitter"), "must be in [0, 0.5) (a fraction of l0)");
+      const long seed = in.integer("seed", 1, 0);
+      spec.seed = static_cast<std::uint64_t>(seed);
       in.finish();
       if (spec.depth < s.numerics.l0)
         in.fail(in.node()["depth"], in.key_path("depth"), "must be at least l0 (one particle deep)");

@@ -202,3 +202,48 @@ TEST(Scene, EveryShippedSceneBuildsAtSeveralResolutions) {
 }
 
 }  // namespace
+
+// An inflow layer: depth / l0 rows at y_min + k l0 without a jitter; with one, each row moves by
+// less than jitter l0, the same for the same (seed, layer) (a restart or a thread count does not
+// change the particles) and otherwise not.
+TEST(InflowLayer, LatticeOrSeededJitter) {
+  mps::InflowSpec in;
+  in.x = -0.4;
+  in.depth = 0.04;
+  const double l0 = 0.005;
+  const auto lattice = mps::inflow_layer(in, l0, in.x, 7);
+  ASSERT_EQ(lattice.size(), 8u);
+  for (std::size_t k = 0; k < lattice.size(); ++k) {
+    EXPECT_EQ(lattice[k].x(), in.x);
+    EXPECT_DOUBLE_EQ(lattice[k].y(), (k + 1) * l0);
+  }
+  in.jitter = 0.2;
+  const auto a = mps::inflow_layer(in, l0, in.x, 7), again = mps::inflow_layer(in, l0, in.x, 7), next = mps::inflow_layer(in, l0, in.x, 8);
+  in.seed = 2;
+  const auto other_seed = mps::inflow_layer(in, l0, in.x, 7);
+  double largest = 0.0, mean = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const double d = a[k].y() - lattice[k].y();
+    EXPECT_LE(std::abs(d), 0.2 * l0);
+    largest = std::max(largest, std::abs(d));
+    mean += d / a.size();
+    EXPECT_EQ(a[k], again[k]);
+    EXPECT_NE(a[k].y(), next[k].y());
+    EXPECT_NE(a[k].y(), other_seed[k].y());
+  }
+  EXPECT_GT(largest, 0.05 * l0) << "the offsets are spread over [-jitter, jitter] l0";
+  // Over many layers the offsets are uniform: mean 0, variance (jitter l0)^2 / 3.
+  double sum = 0.0, sum2 = 0.0;
+  long count = 0;
+  for (long m = 0; m < 2000; ++m) {
+    for (const auto& p : mps::inflow_layer(in, l0, in.x, m)) {
+      const double d = (p.y() - in.y_min) / l0 - std::round((p.y() - in.y_min) / l0);
+      sum += d;
+      sum2 += d * d;
+      ++count;
+    }
+  }
+  // 16,000 samples: the mean's standard error is 0.2 / sqrt(3 * 16000) = 9e-4; 5 of them.
+  EXPECT_NEAR(sum / count, 0.0, 5e-3);
+  EXPECT_NEAR(sum2 / count, 0.04 / 3.0, 1e-3);
+}

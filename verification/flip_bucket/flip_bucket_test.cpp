@@ -25,6 +25,7 @@ struct Geometry {
   double window_start = -1.0;  // s, start of the averaging window; < 0: the second half of the run
   double window() const { return window_start < 0.0 ? end_time / 2.0 : window_start; }
   double inflow_factor = 1.0;  // 1: V0 = F0 sqrt(g h0); the mutant halves it
+  double inflow_jitter = -1.0;  // fraction of l0 (boundaries.inflow.jitter); < 0: the scene's
 };
 
 struct Case {
@@ -49,7 +50,9 @@ std::vector<std::string> overrides_for(const Case& c) {
   const double xb = -g.radius * std::sin(beta), xin = xb - g.approach;
   const double v = speed() * g.inflow_factor;
   const auto pair = [](double a, double b) { return "[" + std::to_string(a) + ", " + std::to_string(b) + "]"; };
-  return {"numerics.algorithm=" + c.algorithm,
+  std::vector<std::string> jitter;
+  if (g.inflow_jitter >= 0.0) jitter.push_back("boundaries.inflow.jitter=" + std::to_string(g.inflow_jitter));
+  std::vector<std::string> o{"numerics.algorithm=" + c.algorithm,
           "numerics.l0=" + std::to_string(kH0 / c.h0_over_l0),
           "geometry.walls.0.path.start=" + pair(xin - 0.075, 0.0),
           "geometry.walls.0.path.pieces.0.line_to=" + pair(xb, 0.0),
@@ -66,6 +69,8 @@ std::vector<std::string> overrides_for(const Case& c) {
           "output.frame_interval=" + std::to_string(g.end_time / 4),
           // Every ~2 steps: the invert pressure is noisy (README.md) and its time mean needs many samples.
           "output.probe_interval=" + std::to_string(0.2 * (kH0 / c.h0_over_l0) / speed())};
+  o.insert(o.end(), jitter.begin(), jitter.end());
+  return o;
 }
 std::vector<std::string> all_overrides(const Case& c) {
   auto o = overrides_for(c);
@@ -505,6 +510,7 @@ void sensitivity(const std::string& name, const std::string& tier, const Geometr
   mpsvv::CaseResult r("flip_bucket", name, tier);
   r.parameter("h0_over_l0", 8).parameter("approach_m", g.approach).parameter("end_time_s", g.end_time)
       .parameter("window_s", nlohmann::json::array({g.window(), g.end_time})).parameter("approach_doublings", approach_doublings);
+  if (g.inflow_jitter >= 0.0) r.parameter("inflow_jitter_l0", g.inflow_jitter);
   const std::string src = "issue #5: doubling must change the result by < 2 %; reported (README.md)";
   const auto report = [&](const std::string& what, const std::string& label, const Measured& ref, const Measured& x) {
     const Change pc = profile_change(ref, x);
@@ -533,6 +539,13 @@ void sensitivity(const std::string& name, const std::string& tier, const Geometr
   for (int k = 1; k <= approach_doublings; ++k) {
     const std::string what = "approach_x" + std::to_string(1 << k);
     record(what, chain[k]);
+    // The stream's friction between the two channel lengths, as an equivalent Manning n.
+    const Measured &a = chain[k - 1], &b = chain[k];
+    const double s_f = flip_bucket::friction_slope(a.approach_depth, a.approach_speed, b.approach_depth, b.approach_speed,
+                                                   g.approach * (1 << (k - 1)), g.approach * (1 << k), kG);
+    const double n_manning = flip_bucket::manning_n(s_f, 0.5 * (a.approach_depth + b.approach_depth), 0.5 * (a.approach_speed + b.approach_speed));
+    r.metric("friction_slope_" + what, s_f).metric("manning_n_" + what, n_manning);
+    std::printf("%s %s: friction slope %.4f, Manning n %.4f s m^-1/3 (a smooth flume: 0.009-0.010)\n", name.c_str(), what.c_str(), s_f, n_manning);
     report(what, std::to_string(1 << k) + " L against " + (k == 1 ? std::string("L") : std::to_string(1 << (k - 1)) + " L"), chain[k - 1], chain[k]);
   }
   if (double_time) {
@@ -551,6 +564,18 @@ TEST(FlipBucketSensitivity, sensitivity_long_n8) {
   g.end_time = 4.0;
   g.window_start = 0.8;
   sensitivity("sensitivity_long_n8", "nightly", g, false, 2);
+}
+// Why the scene's inflow is jittered by 0.1 l0 (README.md): the same 0.3 -> 0.6 m doubling with
+// the long window for the other amplitudes measured, 0 (a square lattice enters), 0.05 and 0.2
+// (0.1 is sensitivity_long_n8's first doubling). About 10 min of one core.
+TEST(FlipBucketSensitivity, jitter_scan_n8) {
+  for (const auto& [label, jitter] : {std::pair{"j00", 0.0}, std::pair{"j05", 0.05}, std::pair{"j20", 0.2}}) {
+    Geometry g;
+    g.end_time = 4.0;
+    g.window_start = 0.8;
+    g.inflow_jitter = jitter;
+    sensitivity(std::string("jitter_scan_n8_") + label, "nightly", g, false, 1);
+  }
 }
 
 }  // namespace

@@ -11,9 +11,11 @@ scene: scenes/flip_bucket.yaml
 tier: quick
 unstable_is_a_result: true          # a setting that blows up (named) is a finding of the trade
 set:
-  # The points were first measured with the solver's default density weight 0.01 (README.md), and
-  # keep it; the scene's own 0.1 (scenes/flip_bucket.yaml) is a point of its own below.
+  # The points were first measured with the solver's default density weight 0.01 and a lattice
+  # inflow (README.md), and keep both; the scene's own gamma = 0.1 and inflow jitter 0.1 l0
+  # (scenes/flip_bucket.yaml) are points of their own below.
   numerics.source.gamma: 0.01
+  boundaries.inflow.jitter: 0.0
   output.frame_interval: 10.0       # s: no frames but the first and last
   output.probe_interval: 0.001      # s: about every second step at h0/l0 = 8 (the invert head is noisy)
 points:
@@ -25,6 +27,8 @@ points:
   # the mixed source's density term 5x stronger: the approach stream keeps its speed (flip-bucket README)
   - {id: n8_C0.1_gamma0.05, set: {numerics.l0: 0.005, numerics.courant: 0.1, numerics.source.gamma: 0.05}}
   - {id: n8_C0.1_gamma0.1, set: {numerics.l0: 0.005, numerics.courant: 0.1, numerics.source.gamma: 0.1}}
+  # the scene's own settings: gamma 0.1 and the inflow jittered by 0.1 l0 (scenes/flip_bucket.yaml)
+  - {id: n8_C0.1_gamma0.1_jitter0.1, set: {numerics.l0: 0.005, numerics.courant: 0.1, numerics.source.gamma: 0.1, boundaries.inflow.jitter: 0.1}}
 include: [verification/campaigns/metrics/flip_bucket.yaml]   # the invert metrics, defined once
 metrics:
   - {use: h_pm_error_centripetal}

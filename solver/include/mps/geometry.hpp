@@ -34,8 +34,10 @@ inline constexpr double kBytesPerParticleEstimate = 1500.0;
 InitialState build_initial_state(const Scene& scene);
 
 // One layer of inflow particles at abscissa x: y = y_min + k l0, k = 1 .. round(depth / l0), so
-// that a layer carries exactly depth * l0 of fluid and the discharge is depth * velocity.
-std::vector<Vec2> inflow_layer(const InflowSpec& inflow, double l0, double x);
+// that a layer carries exactly depth * l0 of fluid and the discharge is depth * velocity. `layer`
+// numbers the layers since the start (0 on the section, upward from there): with a jitter, row k
+// of layer m moves by jitter * l0 * (2 U(seed, m, k) - 1) in y, U a hash to [0, 1).
+std::vector<Vec2> inflow_layer(const InflowSpec& inflow, double l0, double x, long layer);
 
 // Points along one wall (spacing about l0), and the tangent-continuous chain's total length.
 std::vector<Vec2> discretise_wall(const WallSpec& wall, double l0, bool* closed = nullptr);

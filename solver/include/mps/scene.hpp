@@ -124,6 +124,12 @@ struct InflowSpec {
   double depth = 0.0;     // m, h0
   double velocity = 0.0;  // m/s, V0 along +x, held until a particle is l0 past the section
   int layers = 3;         // layers upstream of the section (number density support)
+  // Each entering particle's height moves by a uniform offset in [-jitter, jitter] l0, from a
+  // hash of (seed, layer, row): a square lattice enters otherwise, and it keeps its rows for
+  // about 1 m of channel (verification/flip_bucket/README.md). 0: the lattice. Stateless, so a
+  // restart or another thread count gives the same particles.
+  double jitter = 0.0;
+  std::uint64_t seed = 1;
   int line = -1;
 };
 struct OutflowSpec {
