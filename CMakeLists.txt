@@ -56,11 +56,8 @@ endif()
 
 # Where every study writes its results JSON (the contract in reports/README.md).
 set(MPS_RESULTS_DIR ${CMAKE_BINARY_DIR}/results CACHE PATH "Results folder of the studies")
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE MPS_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT MPS_GIT_REVISION)
-  set(MPS_GIT_REVISION unknown)
-endif()
+# The git revision a binary reports is written at build time (cmake/git_revision.cmake), in the
+# solver library (solver/CMakeLists.txt).
 
 add_subdirectory(solver)
 if(MPS_BUILD_TESTS)

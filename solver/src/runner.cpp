@@ -21,9 +21,6 @@
 #include <omp.h>
 #endif
 
-#ifndef MPS_GIT_REVISION
-#define MPS_GIT_REVISION "unknown"
-#endif
 #ifndef MPS_BUILD_TYPE
 #define MPS_BUILD_TYPE "unknown"
 #endif
@@ -42,7 +39,8 @@ const char* to_string(RunStatus status) {
   return "?";
 }
 
-std::string git_revision() { return MPS_GIT_REVISION; }
+extern const char* const kGitRevision;  // build/.../generated/git_revision.cpp (cmake/git_revision.cmake)
+std::string git_revision() { return kGitRevision; }
 
 std::string compiler_id() {
 #if defined(__clang__)
