@@ -27,6 +27,27 @@ output:
 time:
   end: 0.08
 )";
+// An open channel fed by a jittered inflow: the restarted run must create the same particles
+// (the jitter is a hash of the layer count, which the checkpoint holds) and remove the same ones.
+const std::string kJitteredInflow = R"(name: channel
+geometry:
+  walls:
+    - name: bed
+      polyline: [[0, 0], [0.6, 0]]
+      fluid_side: left
+  fluid: []
+boundaries:
+  inflow: {x: 0.05, y_min: 0.0, depth: 0.06, velocity: 0.5, layers: 3, jitter: 0.2, seed: 7}
+  outflow: {min: [-0.1, -0.1], max: [0.3, 0.5]}
+numerics:
+  l0: 0.01
+probes:
+  - {name: p, type: pressure, point: [0.1, 0.0]}
+output:
+  probe_interval: 0.005
+time:
+  end: 0.5
+)";
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -35,10 +56,13 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-// A dam break interrupted half way and restarted from its checkpoint ends in exactly the state
-// (and with exactly the probe series) of the run that was never stopped (one thread).
-TEST(Checkpoint, RestartGivesTheSameResultBitForBit) {
-  const fs::path base = fs::temp_directory_path() / "mps_checkpoint_test";
+// A run interrupted part way and restarted from its checkpoint ends in exactly the state (and
+// with exactly the probe series) of the run that was never stopped (one thread): a dam break, and
+// a channel whose jittered inflow keeps creating particles and whose outflow removes them.
+class CheckpointRestart : public ::testing::TestWithParam<std::pair<const char*, const std::string*>> {};
+TEST_P(CheckpointRestart, GivesTheSameResultBitForBit) {
+  const std::string& kTank = *GetParam().second;
+  const fs::path base = fs::temp_directory_path() / (std::string("mps_checkpoint_test_") + GetParam().first);
   fs::remove_all(base);
   mps::Simulation whole(mps::parse_scene(kTank, "t.yaml"));
   mps::RunOptions a;
@@ -74,7 +98,16 @@ TEST(Checkpoint, RestartGivesTheSameResultBitForBit) {
     ASSERT_EQ(P.pressure[i], Q.pressure[i]) << i;
   }
   EXPECT_EQ(slurp(a.out_dir / "probes.csv"), slurp(b.out_dir / "probes.csv"));
+  EXPECT_EQ(second.inflow_created(), whole.inflow_created());
+  if (whole.scene().boundaries.inflow) {  // the restart must have crossed creations and removals (174 and 46)
+    EXPECT_GT(whole.inflow_created(), first.inflow_created());
+    EXPECT_GT(whole.outflow_removed(), 0);
+  }
+  EXPECT_EQ(second.outflow_removed(), whole.outflow_removed());
 }
+INSTANTIATE_TEST_SUITE_P(Checkpoint, CheckpointRestart,
+                         ::testing::Values(std::pair{"dam_break", &kTank}, std::pair{"jittered_inflow", &kJitteredInflow}),
+                         [](const auto& info) { return std::string(info.param.first); });
 
 TEST(Checkpoint, BadFilesAreClearErrors) {
   const fs::path p = fs::temp_directory_path() / "mps_bad_checkpoint.bin";

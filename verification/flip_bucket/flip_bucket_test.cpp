@@ -26,6 +26,7 @@ struct Geometry {
   double window() const { return window_start < 0.0 ? end_time / 2.0 : window_start; }
   double inflow_factor = 1.0;  // 1: V0 = F0 sqrt(g h0); the mutant halves it
   double inflow_jitter = -1.0;  // fraction of l0 (boundaries.inflow.jitter); < 0: the scene's
+  long inflow_seed = -1;        // boundaries.inflow.seed; < 0: the scene's
 };
 
 struct Case {
@@ -52,6 +53,7 @@ std::vector<std::string> overrides_for(const Case& c) {
   const auto pair = [](double a, double b) { return "[" + std::to_string(a) + ", " + std::to_string(b) + "]"; };
   std::vector<std::string> jitter;
   if (g.inflow_jitter >= 0.0) jitter.push_back("boundaries.inflow.jitter=" + std::to_string(g.inflow_jitter));
+  if (g.inflow_seed >= 0) jitter.push_back("boundaries.inflow.seed=" + std::to_string(g.inflow_seed));
   std::vector<std::string> o{"numerics.algorithm=" + c.algorithm,
           "numerics.l0=" + std::to_string(kH0 / c.h0_over_l0),
           "geometry.walls.0.path.start=" + pair(xin - 0.075, 0.0),
@@ -565,6 +567,74 @@ TEST(FlipBucketSensitivity, sensitivity_long_n8) {
   g.window_start = 0.8;
   sensitivity("sensitivity_long_n8", "nightly", g, false, 2);
 }
+// The run time, resolved over independent realisations: one quick window (0.4 s) carries about
+// 1.6 % noise in h_PM, as large as the 2 % to be shown, so the 0.8 s and 1.6 s runs are repeated
+// with 4 seeds of the inflow jitter (independent invert noise, the same flow) and their means
+// compared; the noise is the standard error of the difference from the seeds' scatter.
+TEST(FlipBucketSensitivity, run_time_n8) {
+  const std::string name = "run_time_n8";
+  const auto dir = mpsvv::results_dir() / "runs" / "flip_bucket";
+  constexpr int kSeeds = 4;
+  std::vector<Measured> base, doubled;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    Geometry g;
+    g.inflow_seed = seed;
+    Case c{name + "_seed" + std::to_string(seed), "modified", 8, "nightly", g};
+    base.push_back(simulate(c, dir / c.name));
+    c.name += "_time_x2";
+    c.geometry.end_time *= 2.0;
+    doubled.push_back(simulate(c, dir / c.name));
+    EXPECT_EQ(base.back().run.status, mps::RunStatus::finished);
+    EXPECT_EQ(doubled.back().run.status, mps::RunStatus::finished);
+  }
+  // Mean and its standard error over the seeds (n - 1 in the variance).
+  const auto mean_se = [](const std::vector<double>& v) {
+    double m = 0, q = 0;
+    for (double x : v) m += x / v.size();
+    for (double x : v) q += (x - m) * (x - m) / (v.size() - 1);
+    return std::pair{m, std::sqrt(q / v.size())};
+  };
+  const auto peaks = [](const std::vector<Measured>& runs) {
+    std::vector<double> v;
+    for (const auto& m : runs) v.push_back(m.h_pm);
+    return v;
+  };
+  const auto [h1, se1] = mean_se(peaks(base));
+  const auto [h2, se2] = mean_se(peaks(doubled));
+  // Profile: per invert particle, the seed-mean head of each run time; the RMS of the difference
+  // over h_PM, and its noise from the per-particle standard errors of the two seed means.
+  const std::size_t n = std::min(base[0].head_mean.size(), doubled[0].head_mean.size());
+  double rms = 0, noise = 0, largest = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    std::vector<double> a, b;
+    for (int s = 0; s < kSeeds; ++s) {
+      a.push_back(base[s].head_mean[k]);
+      b.push_back(doubled[s].head_mean[k]);
+    }
+    const auto [ma, sa] = mean_se(a);
+    const auto [mb, sb] = mean_se(b);
+    const double d = std::abs(mb - ma) / (h1 * kH0);
+    rms += d * d / n;
+    largest = std::max(largest, d);
+    noise += (sa * sa + sb * sb) / (h1 * kH0 * h1 * kH0) / n;
+  }
+  rms = std::sqrt(rms);
+  noise = std::sqrt(noise);
+  const double change = h2 / h1 - 1.0, change_noise = std::hypot(se1, se2) / h1;
+  mpsvv::CaseResult r("flip_bucket", name, "nightly");
+  r.parameter("h0_over_l0", 8).parameter("end_time_s", nlohmann::json::array({0.8, 1.6})).parameter("seeds", kSeeds);
+  const std::string src = "issue #5: doubling the run time must change the result by < 2 %; reported (README.md)";
+  r.check({"peak_change_time_x2", "|ratio of the seed-mean h_PM - 1|, 1.6 s against 0.8 s", std::abs(change), 0.02, mpsvv::Comparison::at_most, false, "", src});
+  r.check({"profile_rms_change_time_x2", "RMS over the bucket of the difference of the seed-mean h_p, 1.6 s against 0.8 s, / h_PM", rms, 0.02,
+           mpsvv::Comparison::at_most, false, "", src});
+  r.metric("h_pm_base", h1).metric("h_pm_standard_error_base", se1).metric("h_pm_time_x2", h2).metric("h_pm_standard_error_time_x2", se2)
+      .metric("peak_change_noise_time_x2", change_noise).metric("profile_change_max_time_x2", largest).metric("profile_change_noise_time_x2", noise);
+  for (int s = 0; s < kSeeds; ++s) r.metric("h_pm_seed" + std::to_string(s + 1) + "_base", base[s].h_pm).metric("h_pm_seed" + std::to_string(s + 1) + "_time_x2", doubled[s].h_pm);
+  std::printf("%s: h_PM/h0 %.3f +- %.3f (0.8 s) against %.3f +- %.3f (1.6 s): change %+.1f %% +- %.1f %%; profile change RMS %.3f (max %.3f), noise %.3f\n",
+              name.c_str(), h1, se1, h2, se2, 100.0 * change, 100.0 * change_noise, rms, largest, noise);
+  r.write(mpsvv::results_dir());
+}
+
 // Why the scene's inflow is jittered by 0.1 l0 (README.md): the same 0.3 -> 0.6 m doubling with
 // the long window for the other amplitudes measured, 0 (a square lattice enters), 0.05 and 0.2
 // (0.1 is sensitivity_long_n8's first doubling). About 10 min of one core.
