@@ -2,7 +2,7 @@
 # F0 = 3, R = 0.25 m, beta = 30 deg, run to 0.8 s, window the second half): the peak of the time-mean
 # invert head h_PM against the centripetal estimate while the user turns the resolution, the
 # Courant number, the linear solver, the PPE source's density weight and the algorithm. Quick tier
-# (CI): 7 points, about 3.5 min of one core; flip_bucket.yaml is the nightly sweep (h0/l0 = 8-20). The metrics are the flip-bucket
+# (CI): 8 points, about 4 min of one core; flip_bucket.yaml is the nightly sweep (h0/l0 = 8-20). The metrics are the flip-bucket
 # study's estimators (verification/flip_bucket/README.md). tradeoff.py makes the Pareto front,
 # the knee and the settings to use (README.md).
 name: tradeoff_flip_bucket_quick
