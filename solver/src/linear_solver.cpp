@@ -105,10 +105,31 @@ class Cholmod final : public LinearSolver {
 // is then paid once in several steps. CG stays exact: only its iteration count can grow, and
 // the hierarchy is rebuilt when it does (kRebuildGrowth), after kMaxReuse solves at most, or at
 // once if a solve with a kept one fails.
+// SPAI-0 (x += M (f - A x), M diagonal) that skips the product with a zero x: AMGCL's V-cycle
+// clears x on every level before the first pre-smoothing step, so that step's residual f - A 0 is
+// f itself, and x = M f. The result is the same number for number (f - 0 = f, M f + 0 = M f);
+// the product saved is one of the three a level's smoothing and restriction cost per cycle.
+template <class Backend>
+struct ZeroStartSpai0 : amgcl::relaxation::spai0<Backend> {
+  using Base = amgcl::relaxation::spai0<Backend>;
+  using Base::Base;
+  template <class Matrix, class VectorRHS, class VectorX, class VectorTMP>
+  void apply_pre(const Matrix& A, const VectorRHS& rhs, VectorX& x, VectorTMP& tmp) const {
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(amgcl::backend::rows(A));
+    std::ptrdiff_t i = 0;
+    while (i < n && x[i] == 0.0) ++i;  // a non-zero x stops at its first entries
+    if (i == n) {
+      amgcl::backend::vmul(1.0, *this->M, rhs, 0.0, x);
+    } else {
+      Base::apply_pre(A, rhs, x, tmp);
+    }
+  }
+};
+
 class AmgConjugateGradient final : public LinearSolver {
   using Backend = amgcl::backend::builtin<double, int, int>;
   using Matrix = Backend::matrix;  // amgcl::backend::crs<double, int, int>
-  using Solver = amgcl::make_solver<amgcl::amg<Backend, amgcl::coarsening::ruge_stuben, amgcl::relaxation::spai0>,
+  using Solver = amgcl::make_solver<amgcl::amg<Backend, amgcl::coarsening::ruge_stuben, ZeroStartSpai0>,
                                     amgcl::solver::cg<Backend>>;
   // Measured on the dam break (benchmarks, issue #8): fresh hierarchies need 6-13 iterations;
   // a kept one adds about one iteration per few steps. Rebuilding once the count exceeds 1.5 x

@@ -130,6 +130,13 @@ class StandardLaplacian final : public LaplacianScheme {
     const double scale = 2.0 * kDimension / (s.reference.n0 * s.reference.lambda);
     s.for_each_neighbour(i, [&](Index j, const Vec2&, double, double w) { out.emplace_back(j, scale * w); });
   }
+  // The same products in the same order as coefficients() then the sum: the same result.
+  Vec2 apply(const OperatorSupport& s, Index i, std::span<const Vec2> u, Coefficients&) const override {
+    const double scale = 2.0 * kDimension / (s.reference.n0 * s.reference.lambda);
+    Vec2 sum = Vec2::Zero();
+    s.for_each_neighbour(i, [&](Index j, const Vec2&, double, double w) { sum += (scale * w) * (u[j] - u[i]); });
+    return sum;
+  }
 };
 
 // A correction matrix is singular when its reciprocal condition number is below 1e-6: the
@@ -433,12 +440,16 @@ double laplacian(const LaplacianScheme& scheme, const OperatorSupport& s, Index 
   return sum;
 }
 
-Vec2 laplacian(const LaplacianScheme& scheme, const OperatorSupport& s, Index i,
-               std::span<const Vec2> u, LaplacianScheme::Coefficients& scratch) {
-  scheme.coefficients(s, i, scratch);
+Vec2 LaplacianScheme::apply(const OperatorSupport& s, Index i, std::span<const Vec2> u, Coefficients& scratch) const {
+  coefficients(s, i, scratch);
   Vec2 sum = Vec2::Zero();
   for (const auto& [j, a] : scratch) sum += a * (u[j] - u[i]);
   return sum;
+}
+
+Vec2 laplacian(const LaplacianScheme& scheme, const OperatorSupport& s, Index i,
+               std::span<const Vec2> u, LaplacianScheme::Coefficients& scratch) {
+  return scheme.apply(s, i, u, scratch);
 }
 
 }  // namespace mps

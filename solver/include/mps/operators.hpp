@@ -159,6 +159,9 @@ class LaplacianScheme : public FallbackCounter {
   // Whether a_ij = a_ji for every pair (then the PPE matrix is symmetric).
   virtual bool symmetric() const = 0;
   virtual void coefficients(const OperatorSupport& s, Index i, Coefficients& out) const = 0;
+  // sum_j a_ij (u_j - u_i) of a vector field (the viscous term): by default from coefficients();
+  // a scheme whose a_ij are cheap forms the sum directly, without storing them.
+  virtual Vec2 apply(const OperatorSupport& s, Index i, std::span<const Vec2> u, Coefficients& scratch) const;
 };
 
 // Names: "standard" (eq. 6 with phi_i), "standard_min" (eq. 6 with phi'_i = min_j phi_j, the
