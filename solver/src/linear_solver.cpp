@@ -91,20 +91,6 @@ class Cholmod final : public LinearSolver {
 };
 
 #ifdef MPS_HAVE_AMGCL
-// CG preconditioned by classical (Ruge-Stueben) algebraic multigrid with the SPAI-0 smoother
-// (AMGCL, Demidov 2019): an iteration count that hardly grows with N, where Jacobi-CG needs
-// O(sqrt N) in 2D. Measured on a PPE of the 24,900-particle dam-break benchmark (27.4 entries a
-// row, tolerance 1e-8, one thread, AMGCL's runtime interface): Ruge-Stueben + SPAI-0 took 6
-// iterations, a 26 ms setup and a 26 ms solve, against 10, 83 ms and 38 ms for smoothed
-// aggregation + SPAI-0 (Gauss-Seidel smoothing was no faster and is serial below 4 threads). The PPE matrix
-// is symmetric, so its column-major arrays are also its compressed rows, and CG runs on them in
-// place. The hierarchy is kept from solve to solve while the system keeps its size (the
-// simulation assembles every particle, see PpeRows): the PPE of the next step differs little,
-// and a preconditioner built for one step preconditions the next few nearly as well (Demidov &
-// Shevchenko 2012, cited in AMGCL's make_solver). Its setup, about a third of a fresh solve,
-// is then paid once in several steps. CG stays exact: only its iteration count can grow, and
-// the hierarchy is rebuilt when it does (kRebuildGrowth), after kMaxReuse solves at most, or at
-// once if a solve with a kept one fails.
 // SPAI-0 (x += M (f - A x), M diagonal) that skips the product with a zero x: AMGCL's V-cycle
 // clears x on every level before the first pre-smoothing step, so that step's residual f - A 0 is
 // f itself, and x = M f. The result is the same number for number (f - 0 = f, M f + 0 = M f);
@@ -126,6 +112,20 @@ struct ZeroStartSpai0 : amgcl::relaxation::spai0<Backend> {
   }
 };
 
+// CG preconditioned by classical (Ruge-Stueben) algebraic multigrid with the SPAI-0 smoother
+// (AMGCL, Demidov 2019): an iteration count that hardly grows with N, where Jacobi-CG needs
+// O(sqrt N) in 2D. Measured on a PPE of the 24,900-particle dam-break benchmark (27.4 entries a
+// row, tolerance 1e-8, one thread, AMGCL's runtime interface): Ruge-Stueben + SPAI-0 took 6
+// iterations, a 26 ms setup and a 26 ms solve, against 10, 83 ms and 38 ms for smoothed
+// aggregation + SPAI-0 (Gauss-Seidel smoothing was no faster and is serial below 4 threads). The PPE matrix
+// is symmetric, so its column-major arrays are also its compressed rows, and CG runs on them in
+// place. The hierarchy is kept from solve to solve while the system keeps its size (the
+// simulation assembles every particle, see PpeRows): the PPE of the next step differs little,
+// and a preconditioner built for one step preconditions the next few nearly as well (Demidov &
+// Shevchenko 2012, cited in AMGCL's make_solver). Its setup, about a third of a fresh solve,
+// is then paid once in several steps. CG stays exact: only its iteration count can grow, and
+// the hierarchy is rebuilt when it does (kRebuildGrowth), after kMaxReuse solves at most, or at
+// once if a solve with a kept one fails.
 class AmgConjugateGradient final : public LinearSolver {
   using Backend = amgcl::backend::builtin<double, int, int>;
   using Matrix = Backend::matrix;  // amgcl::backend::crs<double, int, int>
