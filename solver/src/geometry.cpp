@@ -279,9 +279,11 @@ double unit_hash(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
 }
 }  // namespace
 
+int inflow_layer_size(const InflowSpec& inflow, double l0) { return static_cast<int>(std::lround(inflow.depth / l0)); }
+
 std::vector<Vec2> inflow_layer(const InflowSpec& inflow, double l0, double x, long layer) {
   std::vector<Vec2> points;
-  const int n = static_cast<int>(std::lround(inflow.depth / l0));
+  const int n = inflow_layer_size(inflow, l0);
   for (int k = 1; k <= n; ++k) {
     const double dy = inflow.jitter == 0.0 ? 0.0 : inflow.jitter * l0 * (2.0 * unit_hash(inflow.seed, static_cast<std::uint64_t>(layer), k) - 1.0);
     points.emplace_back(x, inflow.y_min + k * l0 + dy);

@@ -338,7 +338,7 @@ void Simulation::apply_open_boundaries() {
     if (x_last >= x_first_layer + l0 - 1e-9 * l0 || !std::isfinite(x_last)) {
       const double x_new = std::isfinite(x_last) ? x_last - l0 : x_first_layer;
       // Layers 0 .. layers were placed at the start; every layer has the same count.
-      const long per_layer = std::lround(inflow->depth / l0), layer = inflow_created_ / std::max(1L, per_layer);
+      const long layer = inflow_created_ / std::max(1, inflow_layer_size(*inflow, l0));
       for (const Vec2& x : inflow_layer(*inflow, l0, x_new, layer)) {
         P.add(x, Kind::inflow, Vec2(inflow->velocity, 0.0));
         ++inflow_created_;

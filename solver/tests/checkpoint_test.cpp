@@ -61,15 +61,15 @@ std::string slurp(const fs::path& p) {
 // a channel whose jittered inflow keeps creating particles and whose outflow removes them.
 class CheckpointRestart : public ::testing::TestWithParam<std::pair<const char*, const std::string*>> {};
 TEST_P(CheckpointRestart, GivesTheSameResultBitForBit) {
-  const std::string& kTank = *GetParam().second;
+  const std::string& scene = *GetParam().second;
   const fs::path base = fs::temp_directory_path() / (std::string("mps_checkpoint_test_") + GetParam().first);
   fs::remove_all(base);
-  mps::Simulation whole(mps::parse_scene(kTank, "t.yaml"));
+  mps::Simulation whole(mps::parse_scene(scene, "t.yaml"));
   mps::RunOptions a;
   a.out_dir = base / "whole";
   ASSERT_EQ(mps::run(whole, a).status, mps::RunStatus::finished);
 
-  mps::Simulation first(mps::parse_scene(kTank, "t.yaml"));
+  mps::Simulation first(mps::parse_scene(scene, "t.yaml"));
   mps::RunOptions b;
   b.out_dir = base / "split";
   b.checkpoint_every = 1.0;  // only the checkpoint at the interruption

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <tuple>
 
 #include "correlations.hpp"
 #include "mps/probes.hpp"
@@ -51,9 +52,6 @@ std::vector<std::string> overrides_for(const Case& c) {
   const double xb = -g.radius * std::sin(beta), xin = xb - g.approach;
   const double v = speed() * g.inflow_factor;
   const auto pair = [](double a, double b) { return "[" + std::to_string(a) + ", " + std::to_string(b) + "]"; };
-  std::vector<std::string> jitter;
-  if (g.inflow_jitter >= 0.0) jitter.push_back("boundaries.inflow.jitter=" + std::to_string(g.inflow_jitter));
-  if (g.inflow_seed >= 0) jitter.push_back("boundaries.inflow.seed=" + std::to_string(g.inflow_seed));
   std::vector<std::string> o{"numerics.algorithm=" + c.algorithm,
           "numerics.l0=" + std::to_string(kH0 / c.h0_over_l0),
           "geometry.walls.0.path.start=" + pair(xin - 0.075, 0.0),
@@ -71,7 +69,8 @@ std::vector<std::string> overrides_for(const Case& c) {
           "output.frame_interval=" + std::to_string(g.end_time / 4),
           // Every ~2 steps: the invert pressure is noisy (README.md) and its time mean needs many samples.
           "output.probe_interval=" + std::to_string(0.2 * (kH0 / c.h0_over_l0) / speed())};
-  o.insert(o.end(), jitter.begin(), jitter.end());
+  if (g.inflow_jitter >= 0.0) o.push_back("boundaries.inflow.jitter=" + std::to_string(g.inflow_jitter));
+  if (g.inflow_seed >= 0) o.push_back("boundaries.inflow.seed=" + std::to_string(g.inflow_seed));
   return o;
 }
 std::vector<std::string> all_overrides(const Case& c) {
@@ -472,6 +471,29 @@ TEST(FlipBucketReference, DefaultCaseTableMatchesTheCorrelations) {
 // change below about twice its noise is not resolved by the window. The quick case doubles both
 // with the quick window (0.4 s); the nightly one doubles the channel twice (L, 2 L, 4 L) with an
 // 8 times longer window, which resolves 2 % (the run time is covered there by the window's halves).
+// Profile change of x against ref, matched by particle order, over h_PM(ref): the largest and
+// the RMS over the bucket, and the noise the RMS carries (the RMS of the two standard errors).
+struct Change {
+  double max = 0, rms = 0, noise = 0;
+};
+Change profile_change(const Measured& ref, const Measured& x) {
+  Change c;
+  const std::size_t n = std::min(ref.head_mean.size(), x.head_mean.size());
+  if (n == 0) return Change{std::nan(""), std::nan(""), std::nan("")};
+  const double scale = ref.h_pm * kH0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double d = std::abs(x.head_mean[k] - ref.head_mean[k]) / scale;
+    c.max = std::max(c.max, d);
+    c.rms += d * d;
+    c.noise += (x.head_se[k] * x.head_se[k] + ref.head_se[k] * ref.head_se[k]) / (scale * scale);
+  }
+  c.rms = std::sqrt(c.rms / n);
+  c.noise = std::sqrt(c.noise / n);
+  return c;
+}
+// The relative change of h_PM from ref to x, and its noise from the two standard errors.
+double peak_change_noise(const Measured& ref, const Measured& x) { return std::hypot(ref.h_pm_se, x.h_pm_se) / ref.h_pm; }
+
 void sensitivity(const std::string& name, const std::string& tier, const Geometry& g, bool double_time, int approach_doublings) {
   const auto dir = mpsvv::results_dir() / "runs" / "flip_bucket";
   const auto run_with = [&](const std::string& suffix, double approach_factor, double time_factor) {
@@ -486,26 +508,6 @@ void sensitivity(const std::string& name, const std::string& tier, const Geometr
   std::vector<Measured> chain{run_with("base", 1.0, 1.0)};  // approach L, 2 L, 4 L, ...
   for (int k = 1; k <= approach_doublings; ++k) chain.push_back(run_with("approach_x" + std::to_string(1 << k), double(1 << k), 1.0));
   const Measured later = double_time ? run_with("time_x2", 1.0, 2.0) : Measured{};
-  // Profile change of x against ref, matched by particle order, over h_PM(ref): the largest and
-  // the RMS over the bucket, and the noise the RMS carries (the RMS of the two standard errors).
-  struct Change {
-    double max = 0, rms = 0, noise = 0;
-  };
-  const auto profile_change = [](const Measured& ref, const Measured& x) {
-    Change c;
-    const std::size_t n = std::min(ref.head_mean.size(), x.head_mean.size());
-    if (n == 0) return Change{std::nan(""), std::nan(""), std::nan("")};
-    const double scale = ref.h_pm * kH0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const double d = std::abs(x.head_mean[k] - ref.head_mean[k]) / scale;
-      c.max = std::max(c.max, d);
-      c.rms += d * d;
-      c.noise += (x.head_se[k] * x.head_se[k] + ref.head_se[k] * ref.head_se[k]) / (scale * scale);
-    }
-    c.rms = std::sqrt(c.rms / n);
-    c.noise = std::sqrt(c.noise / n);
-    return c;
-  };
   // The peak against the centripetal estimate at the approach flow each run's bucket receives
   // (measured upstream of the bucket): what changes with the channel, if the bucket is right.
   const auto at_approach = [&](const Measured& x) { return h_pm_over_approach_depth(x) / centripetal_at_approach(x, g.radius); };
@@ -516,7 +518,7 @@ void sensitivity(const std::string& name, const std::string& tier, const Geometr
   const std::string src = "issue #5: doubling must change the result by < 2 %; reported (README.md)";
   const auto report = [&](const std::string& what, const std::string& label, const Measured& ref, const Measured& x) {
     const Change pc = profile_change(ref, x);
-    const double noise = std::hypot(ref.h_pm_se, x.h_pm_se) / ref.h_pm;
+    const double noise = peak_change_noise(ref, x);
     r.check({"peak_change_" + what, "|ratio of h_PM - 1|, " + label, std::abs(x.h_pm / ref.h_pm - 1.0), 0.02, mpsvv::Comparison::at_most, false, "", src});
     r.check({"profile_change_" + what, "max |difference of h_p, " + label + "| / h_PM", pc.max, 0.02, mpsvv::Comparison::at_most, false, "", src});
     r.check({"profile_rms_change_" + what, "RMS over the bucket of the difference of h_p, " + label + ", / h_PM", pc.rms, 0.02,
@@ -587,40 +589,35 @@ TEST(FlipBucketSensitivity, run_time_n8) {
     EXPECT_EQ(base.back().run.status, mps::RunStatus::finished);
     EXPECT_EQ(doubled.back().run.status, mps::RunStatus::finished);
   }
-  // Mean and its standard error over the seeds (n - 1 in the variance).
-  const auto mean_se = [](const std::vector<double>& v) {
-    double m = 0, q = 0;
-    for (double x : v) m += x / v.size();
-    for (double x : v) q += (x - m) * (x - m) / (v.size() - 1);
-    return std::pair{m, std::sqrt(q / v.size())};
-  };
-  const auto peaks = [](const std::vector<Measured>& runs) {
+  // The seed mean of each run time, as one Measured: h_PM and the invert heads with their
+  // standard errors from the seeds' scatter, so the sensitivity's own measures apply.
+  const auto seed_mean = [](const std::vector<Measured>& runs) {
+    const auto mean_se = [](const std::vector<double>& v) {  // n - 1 in the variance
+      double m = 0, q = 0;
+      for (double x : v) m += x / v.size();
+      for (double x : v) q += (x - m) * (x - m) / (v.size() - 1);
+      return std::pair{m, std::sqrt(q / v.size())};
+    };
+    Measured mean;
     std::vector<double> v;
     for (const auto& m : runs) v.push_back(m.h_pm);
-    return v;
-  };
-  const auto [h1, se1] = mean_se(peaks(base));
-  const auto [h2, se2] = mean_se(peaks(doubled));
-  // Profile: per invert particle, the seed-mean head of each run time; the RMS of the difference
-  // over h_PM, and its noise from the per-particle standard errors of the two seed means.
-  const std::size_t n = std::min(base[0].head_mean.size(), doubled[0].head_mean.size());
-  double rms = 0, noise = 0, largest = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    std::vector<double> a, b;
-    for (int s = 0; s < kSeeds; ++s) {
-      a.push_back(base[s].head_mean[k]);
-      b.push_back(doubled[s].head_mean[k]);
+    std::tie(mean.h_pm, mean.h_pm_se) = mean_se(v);
+    std::size_t n = runs.front().head_mean.size();
+    for (const auto& m : runs) n = std::min(n, m.head_mean.size());
+    for (std::size_t k = 0; k < n; ++k) {
+      v.clear();
+      for (const auto& m : runs) v.push_back(m.head_mean[k]);
+      const auto [h, se] = mean_se(v);
+      mean.head_mean.push_back(h);
+      mean.head_se.push_back(se);
     }
-    const auto [ma, sa] = mean_se(a);
-    const auto [mb, sb] = mean_se(b);
-    const double d = std::abs(mb - ma) / (h1 * kH0);
-    rms += d * d / n;
-    largest = std::max(largest, d);
-    noise += (sa * sa + sb * sb) / (h1 * kH0 * h1 * kH0) / n;
-  }
-  rms = std::sqrt(rms);
-  noise = std::sqrt(noise);
-  const double change = h2 / h1 - 1.0, change_noise = std::hypot(se1, se2) / h1;
+    return mean;
+  };
+  const Measured m1 = seed_mean(base), m2 = seed_mean(doubled);
+  const double h1 = m1.h_pm, se1 = m1.h_pm_se, h2 = m2.h_pm, se2 = m2.h_pm_se;
+  const Change pc = profile_change(m1, m2);
+  const double rms = pc.rms, largest = pc.max, noise = pc.noise;
+  const double change = h2 / h1 - 1.0, change_noise = peak_change_noise(m1, m2);
   mpsvv::CaseResult r("flip_bucket", name, "nightly");
   r.parameter("h0_over_l0", 8).parameter("end_time_s", nlohmann::json::array({0.8, 1.6})).parameter("seeds", kSeeds);
   const std::string src = "issue #5: doubling the run time must change the result by < 2 %; reported (README.md)";

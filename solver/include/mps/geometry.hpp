@@ -38,6 +38,8 @@ InitialState build_initial_state(const Scene& scene);
 // numbers the layers since the start (0 on the section, upward from there): with a jitter, row k
 // of layer m moves by jitter * l0 * (2 U(seed, m, k) - 1) in y, U a hash to [0, 1).
 std::vector<Vec2> inflow_layer(const InflowSpec& inflow, double l0, double x, long layer);
+// The particles of one inflow layer: round(depth / l0).
+int inflow_layer_size(const InflowSpec& inflow, double l0);
 
 // Points along one wall (spacing about l0), and the tangent-continuous chain's total length.
 std::vector<Vec2> discretise_wall(const WallSpec& wall, double l0, bool* closed = nullptr);
