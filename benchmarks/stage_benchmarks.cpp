@@ -33,13 +33,14 @@ std::unique_ptr<mps::Simulation> prepared(double n, const std::string& solver, i
 
 void Step(benchmark::State& state, const std::string& solver) {
   auto sim = prepared(static_cast<double>(state.range(0)), solver);
-  long iterations = 0, dirichlet = 0, unknowns = 0;
+  long iterations = 0, dirichlet = 0, unknowns = 0, list_builds = 0;
   mps::StageTimes times;
   for (auto _ : state) {
     const auto& r = sim->step();
     iterations += r.solve.iterations;
     dirichlet += r.free_surface;
     unknowns += r.unknowns;
+    list_builds += r.neighbour_rebuilds;
     times += r.times;
   }
   const double steps = static_cast<double>(state.iterations());
@@ -48,6 +49,10 @@ void Step(benchmark::State& state, const std::string& solver) {
   state.counters["particles"] = n;
   state.counters["particle_steps_per_second"] = benchmark::Counter(n * steps, benchmark::Counter::kIsRate);
   state.counters["ppe_iterations"] = iterations / steps;
+  // Neighbour-list builds per step: the list is kept while no particle has moved half its skin,
+  // which the first steps from rest (these) never reach; whole runs build 0.7-0.8 lists a step
+  // (benchmarks/README.md), so this benchmark's neighbour share is below a run's.
+  state.counters["list_builds_per_step"] = list_builds / steps;
   state.counters["dirichlet_share"] = double(dirichlet) / double(dirichlet + unknowns);
   const double total = times.total();
   state.counters["share_neighbour_search"] = times.neighbour_search / total;

@@ -118,4 +118,23 @@ void build_neighbour_list(std::span<const Vec2> positions, double radius, Neighb
   }
 }
 
+VerletList::VerletList(double radius, double half_skin) : radius_(radius), half_skin_(half_skin) {
+  if (!(half_skin >= 0.0) || !(radius > 2.0 * half_skin)) throw Error("Verlet list: need 0 <= 2 half_skin < radius");
+}
+
+bool VerletList::update(std::span<const Vec2> positions) {
+  const Index n = static_cast<Index>(positions.size());
+  if (current_ && static_cast<Index>(built_at_.size()) == n) {
+    double moved2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : moved2)
+    for (Index i = 0; i < n; ++i) moved2 = std::max(moved2, (positions[i] - built_at_[i]).squaredNorm());
+    if (moved2 <= half_skin_ * half_skin_) return false;
+  }
+  build_neighbour_list(positions, radius_, list_);
+  built_at_.assign(positions.begin(), positions.end());
+  current_ = true;
+  return true;
+}
+
 }  // namespace mps
+

@@ -366,7 +366,7 @@ RunResult run(Simulation& sim, const RunOptions& options, const SampleObserver& 
   };
 
   RunResult result;
-  long iterations_max = 0, pinned_steps = 0, pinned_clusters = 0, wall_crossings = 0;
+  long iterations_max = 0, pinned_steps = 0, pinned_clusters = 0, wall_crossings = 0, list_builds = 0;
   double unknowns_sum = 0.0;
   double dt_min = 1e300, dt_max = 0.0;
   double last_progress = -1.0;
@@ -400,6 +400,7 @@ RunResult run(Simulation& sim, const RunOptions& options, const SampleObserver& 
       pinned_steps += r.pinned_reference >= 0;
       pinned_clusters += r.pinned_clusters;
       wall_crossings += r.wall_crossings;
+      list_builds += r.neighbour_rebuilds;
       unknowns_sum += r.unknowns;
       dt_min = std::min(dt_min, r.dt);
       dt_max = std::max(dt_max, r.dt);
@@ -454,6 +455,7 @@ RunResult run(Simulation& sim, const RunOptions& options, const SampleObserver& 
                 {"pinned_clusters_total", pinned_clusters},
                 {"relative_residual_max", sim.max_ppe_residual()},
                 {"unknowns_mean", sim.steps() ? unknowns_sum / sim.steps() : 0.0}};
+  rec["neighbour_list_builds"] = list_builds;  // a list is kept while it holds every pair (Simulation::ensure_neighbours)
   rec["particles"] = {{"fluid", P.count(Kind::fluid)}, {"wall", P.count(Kind::wall)}, {"dummy", P.count(Kind::dummy)},
                       {"inflow", P.count(Kind::inflow)}, {"total", P.size()},
                       {"fluid_points_on_walls", sim.fluid_points_on_walls()},
@@ -466,6 +468,7 @@ RunResult run(Simulation& sim, const RunOptions& options, const SampleObserver& 
                       {"n0_density", c.density_ref.n0}, {"n0_laplacian", c.laplacian_ref.n0},
                       {"lambda_laplacian_m2", c.laplacian_ref.lambda}, {"n0_wall_one_row", c.wall_density_ref},
                       {"neighbour_list_radius_m", c.list_radius},
+                      {"neighbour_list_half_skin_m", c.list_half_skin},
                       {"lattice_neighbours", {{"density", c.density_ref.neighbours}, {"gradient", c.gradient_ref.neighbours},
                                               {"laplacian", c.laplacian_ref.neighbours}}}};
   const double particle_steps = double(P.size()) * sim.steps();

@@ -123,17 +123,21 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   // step on the lattice), with a safety factor of 0.5.
   const double nu = scene_.fluid.kinematic_viscosity;
   c.dt_viscous = nu > 0.0 ? 0.5 * num.l0 * num.l0 / (2.0 * kDimension * nu) : std::numeric_limits<double>::infinity();
-  // The list is built once per step at the start positions; the skin covers the prediction's
-  // displacement (rebuilt if a particle moves further, see step()).
+  // The list holds the pairs within the largest radius plus a skin of 2 courant l0: one step
+  // moves no particle further than courant l0 (the dt rule, with u_ref >= every fluid speed), so
+  // a list built at a step's start still holds every pair after its prediction. It is kept over
+  // later steps too while no particle has moved more than half the skin (VerletList).
   const double re_max = std::max({num.re_density, num.re_gradient, num.re_laplacian, num.free_surface.beta_laplacian ? num.re_laplacian : 0.0});
   c.list_radius = (re_max + 2.0 * num.courant) * num.l0;
+  c.list_half_skin = num.courant * num.l0;
+  verlet_ = VerletList(c.list_radius, c.list_half_skin);
 
   const Index n = particles_.size();
   zeros_.assign(n, 0.0);
   inflow_created_ = particles_.count(Kind::inflow);
   update_skip();
   // The initial number density and free surface, so that fields exist before the first step.
-  build_neighbours(particles_.position);
+  verlet_.update(particles_.position);
   compute_wall_references();
   tabulate_pairs();
   detect_free_surface();
@@ -168,7 +172,7 @@ void Simulation::compute_wall_references() {
   for (Index i = 0; i < n; ++i) {
     if (particles_.kind[i] != Kind::wall) continue;
     double row = 0.0;
-    for (const Index j : neighbours_.of(i)) {
+    for (const Index j : verlet_.list().of(i)) {
       if (particles_.kind[j] == Kind::wall) row += kernel((particles_.position[j] - particles_.position[i]).norm());
     }
     double theta = std::numbers::pi;
@@ -211,7 +215,8 @@ void Simulation::restore(const SimulationState& s) {
   wall_reference_.resize(n, constants_.density_ref.n0);
   zeros_.assign(n, 0.0);
   update_skip();
-  build_neighbours(particles_.position);
+  verlet_.invalidate();  // other particles, or the same ones elsewhere
+  verlet_.update(particles_.position);
   tabulate_pairs();
   detect_free_surface();
 }
@@ -227,7 +232,6 @@ double Simulation::next_dt() const {
   return std::min(dt, constants_.dt_viscous);
 }
 
-void Simulation::build_neighbours(std::span<const Vec2> x) { build_neighbour_list(x, constants_.list_radius, neighbours_); }
 
 // The pairs within the largest operator radius at the current positions, with that radius's
 // weights: what every operator after the prediction reads (they all see x*).
@@ -235,7 +239,7 @@ void Simulation::tabulate_pairs() {
   const Numerics& num = scene_.numerics;
   const Kernel outer(num.kernel, std::max({num.re_gradient, num.re_laplacian, num.re_density}) * num.l0);
   const Kernel density(num.kernel, num.re_density * num.l0);  // the number density's, never the wider
-  build_kernel_pairs(outer, &density, particles_.position, neighbours_, pairs_);
+  build_kernel_pairs(outer, &density, particles_.position, verlet_.list(), pairs_);
 }
 
 // Prediction: u* = u + dt (nu lap u + g) for fluid particles (seed eq. 2 without pressure),
@@ -246,7 +250,7 @@ void Simulation::predict(double dt) {
   const double nu = scene_.fluid.kinematic_viscosity;
   u_star_ = particles_.velocity;
   const OperatorSupport lap = support_of(Kernel(num.kernel, num.re_laplacian * num.l0), constants_.laplacian_ref,
-                                         particles_.position, neighbours_, skip_);
+                                         particles_.position, verlet_.list(), skip_);
   const Vec2 g = scene_.gravity;
 #pragma omp parallel
   {
@@ -279,7 +283,7 @@ void Simulation::collide(double dt) {
 #pragma omp parallel for schedule(static) reduction(+ : count)
   for (Index i = 0; i < n; ++i) {
     if (particles_.kind[i] != Kind::fluid) continue;
-    for (const Index j : neighbours_.of(i)) {
+    for (const Index j : verlet_.list().of(i)) {
       if (particles_.kind[j] == Kind::dummy) continue;
       const Vec2 r = particles_.position[j] - particles_.position[i];
       const double d2 = r.squaredNorm();
@@ -342,6 +346,7 @@ void Simulation::apply_open_boundaries() {
       for (const Vec2& x : inflow_layer(*inflow, l0, x_new, layer)) {
         P.add(x, Kind::inflow, Vec2(inflow->velocity, 0.0));
         ++inflow_created_;
+        verlet_.invalidate();
       }
     }
   }
@@ -358,6 +363,7 @@ void Simulation::apply_open_boundaries() {
     if (count > 0) {
       P.remove_if(leave);
       outflow_removed_ += count;
+      verlet_.invalidate();  // the particles after the first one removed have new indices
     }
   }
   // Per-particle arrays follow the particles: walls come first and are never removed, so the
@@ -377,7 +383,7 @@ void Simulation::detect_free_surface() {
   const Numerics& num = scene_.numerics;
   n_star_.resize(n);
   const OperatorSupport dens = support_of(Kernel(num.kernel, num.re_density * num.l0), constants_.density_ref,
-                                          particles_.position, neighbours_, {}, &pairs_);
+                                          particles_.position, verlet_.list(), {}, &pairs_);
   mps::number_density(dens, n_star_);
   free_surface_.assign(n, 0);
   unknown_.assign(n, 0);
@@ -385,7 +391,7 @@ void Simulation::detect_free_surface() {
   const double n0 = constants_.density_ref.n0;
   const double flat_wall = num.walls == WallTreatment::one_row ? constants_.wall_density_ref : n0;
   const Kernel lap_kernel(num.kernel, num.re_laplacian * num.l0);
-  const OperatorSupport lap_support = support_of(lap_kernel, constants_.laplacian_ref, particles_.position, neighbours_, {}, &pairs_);
+  const OperatorSupport lap_support = support_of(lap_kernel, constants_.laplacian_ref, particles_.position, verlet_.list(), {}, &pairs_);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     const Kind k = particles_.kind[i];
@@ -420,7 +426,7 @@ void Simulation::solve_pressure(double dt) {
   auto t0 = Clock::now();
   source_values_.assign(n, 0.0);
   const OperatorSupport grad = support_of(Kernel(num.kernel, num.re_gradient * num.l0), constants_.gradient_ref,
-                                          particles_.position, neighbours_, skip_, &pairs_);
+                                          particles_.position, verlet_.list(), skip_, &pairs_);
   const bool need_div = source_->needs_divergence();
   const double rho = scene_.fluid.density;
 #pragma omp parallel for schedule(static)
@@ -436,7 +442,7 @@ void Simulation::solve_pressure(double dt) {
     source_values_[i] = source_->value(in);
   }
   const OperatorSupport lap = support_of(Kernel(num.kernel, num.re_laplacian * num.l0), constants_.laplacian_ref,
-                                         particles_.position, neighbours_, skip_, &pairs_);
+                                         particles_.position, verlet_.list(), skip_, &pairs_);
   // Every particle has a row (the others decoupled, p = 0), so the system keeps its size from
   // step to step and a solver may keep its preconditioner (PpeRows).
   assemble_ppe(*laplacian_, lap, unknown_, source_values_, zeros_, ppe_, PpeRows::every_particle);
@@ -521,7 +527,7 @@ void Simulation::correct(double dt) {
   const Index n = particles_.size();
   const Numerics& num = scene_.numerics;
   const OperatorSupport grad = support_of(Kernel(num.kernel, num.re_gradient * num.l0), constants_.gradient_ref,
-                                          particles_.position, neighbours_, skip_, &pairs_);
+                                          particles_.position, verlet_.list(), skip_, &pairs_);
   const double scale = dt / scene_.fluid.density;
   std::vector<Vec2>& du = velocity_change_;
   du.assign(n, Vec2::Zero());
@@ -574,7 +580,7 @@ void Simulation::check(double dt) {
 #pragma omp parallel for schedule(static) reduction(min : bad) reduction(+ : crossings)
   for (Index i = 0; i < n; ++i) {
     if (P.kind[i] != Kind::fluid) continue;
-    for (const Index j : neighbours_.of(i)) {
+    for (const Index j : verlet_.list().of(i)) {
       const Index k = P.wall_next[j];
       if (P.kind[j] != Kind::wall || k < 0) continue;
       if (segments_cross(x_start_[i], P.position[i], P.position[j], P.position[k])) {
@@ -593,7 +599,7 @@ const StepReport& Simulation::step() {
   last_ = StepReport{};
   const Numerics& num = scene_.numerics;
   auto t0 = Clock::now();
-  build_neighbours(particles_.position);
+  last_.neighbour_rebuilds = verlet_.update(particles_.position) ? 1 : 0;
   // Closest pair: particles at a small fraction of l0 mean the state has collapsed. Each
   // particle's nearest distance in parallel, then the first closest in index order.
   const Index n_all = particles_.size();
@@ -601,7 +607,7 @@ const StepReport& Simulation::step() {
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n_all; ++i) {
     double d2 = std::numeric_limits<double>::infinity();
-    for (const Index j : neighbours_.of(i)) d2 = std::min(d2, (particles_.position[j] - particles_.position[i]).squaredNorm());
+    for (const Index j : verlet_.list().of(i)) d2 = std::min(d2, (particles_.position[j] - particles_.position[i]).squaredNorm());
     nearest_[i] = d2;
   }
   double d2_min = std::numeric_limits<double>::infinity();
@@ -625,7 +631,7 @@ const StepReport& Simulation::step() {
   if (source_->needs_step_start_density()) {
     n_start_.resize(particles_.size());
     mps::number_density(support_of(Kernel(num.kernel, num.re_density * num.l0), constants_.density_ref, particles_.position,
-                              neighbours_, {}),
+                              verlet_.list(), {}),
                    n_start_);
   } else {
     n_start_.clear();
@@ -633,16 +639,11 @@ const StepReport& Simulation::step() {
   predict(dt);
   last_.times.prediction += seconds_since(t0);
 
-  // The list must still hold every pair within the largest radius: rebuild if any particle
-  // moved more than half the skin in the prediction (rare; counted).
+  // The list must still hold every pair within the largest radius at x*: rebuilt if the
+  // prediction took a particle more than half the skin from where the list was built (a kept
+  // list, or a collision's push).
   t0 = Clock::now();
-  double moved = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : moved)
-  for (Index i = 0; i < particles_.size(); ++i) moved = std::max(moved, (particles_.position[i] - x_start_[i]).norm());
-  if (moved > num.courant * num.l0) {
-    build_neighbours(particles_.position);
-    last_.neighbour_rebuilds = 2;
-  }
+  if (verlet_.update(particles_.position)) ++last_.neighbour_rebuilds;
   last_.times.neighbour_search += seconds_since(t0);
 
   t0 = Clock::now();

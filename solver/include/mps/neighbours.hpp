@@ -29,4 +29,30 @@ struct NeighbourList {
 // order, whatever the thread count (results are reproducible). `out` keeps its storage.
 void build_neighbour_list(std::span<const Vec2> positions, double radius, NeighbourList& out);
 
+// Verlet's (1967) list with a skin: built at some positions out to `radius`, it still holds every
+// pair closer than radius - 2 d once no particle has moved more than d since, so it serves every
+// operator of radius <= radius - 2 half_skin while d <= half_skin. Readers filter it by their
+// own radius and each particle's neighbours stay in ascending index order, so a kept list gives
+// them the same pairs in the same order as a new one would: their results are bit for bit the
+// same as with a list built at every call.
+class VerletList {
+ public:
+  VerletList() = default;
+  VerletList(double radius, double half_skin);
+  // Rebuilds the list if it was invalidated, the particle count changed or a particle moved more
+  // than half the skin since the build; returns whether it rebuilt.
+  bool update(std::span<const Vec2> positions);
+  // After particles were added, removed or replaced (their indices no longer match).
+  void invalidate() { current_ = false; }
+  const NeighbourList& list() const { return list_; }
+  double radius() const { return radius_; }
+  double half_skin() const { return half_skin_; }
+
+ private:
+  double radius_ = 0.0, half_skin_ = 0.0;  // m
+  NeighbourList list_;
+  std::vector<Vec2> built_at_;  // the positions of the last build
+  bool current_ = false;
+};
+
 }  // namespace mps

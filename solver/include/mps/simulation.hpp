@@ -40,7 +40,7 @@ struct StepReport {
   SolveReport solve;
   double max_speed = 0.0;      // m/s, fluid, after the correction
   double min_pair_distance = 0.0;  // m, at the start of the step
-  Index neighbour_rebuilds = 1;
+  Index neighbour_rebuilds = 0;  // neighbour-list builds this step: 0 (kept), 1 or 2
   Index fluid = 0;             // fluid particles after the step
   long collisions = 0;         // pairs the collision model acted on
   Index wall_crossings = 0;    // fluid particles that crossed a wall this step (counted when not an error)
@@ -54,6 +54,7 @@ struct RunConstants {
   double dt_max = 0.0;          // s
   double dt_viscous = 0.0;      // s
   double list_radius = 0.0;     // m
+  double list_half_skin = 0.0;  // m: the displacement since its build up to which the list holds every pair
   LatticeReference density_ref, gradient_ref, laplacian_ref;
   double wall_density_ref = 0.0;  // n0 of a one-row wall particle
 };
@@ -116,7 +117,6 @@ class Simulation {
   double next_dt() const;
 
  private:
-  void build_neighbours(std::span<const Vec2> x);
   void tabulate_pairs();
   void compute_wall_references();
   void update_skip();
@@ -140,7 +140,7 @@ class Simulation {
   std::unique_ptr<PressureSource> source_;
   std::unique_ptr<LinearSolver> solver_;
 
-  NeighbourList neighbours_;
+  VerletList verlet_;  // the neighbour list, kept over steps while it holds every pair
   KernelPairs pairs_;  // the pairs and weights at x* (tabulate_pairs)
   std::vector<double> wall_reference_;  // n0 of each particle: n0, or a one-row wall's own (see .cpp)
   std::vector<char> skip_;           // dummy particles: number density only
