@@ -366,7 +366,7 @@ RunResult run(Simulation& sim, const RunOptions& options, const SampleObserver& 
   };
 
   RunResult result;
-  long iterations_max = 0, pinned_steps = 0, pinned_clusters = 0, wall_crossings = 0, list_builds = 0;
+  long iterations_max = 0, pinned_steps = 0, pinned_clusters = 0, wall_crossings = 0, list_builds = 0, collisions = 0;
   double unknowns_sum = 0.0;
   double dt_min = 1e300, dt_max = 0.0;
   double last_progress = -1.0;
@@ -401,6 +401,7 @@ RunResult run(Simulation& sim, const RunOptions& options, const SampleObserver& 
       pinned_clusters += r.pinned_clusters;
       wall_crossings += r.wall_crossings;
       list_builds += r.neighbour_rebuilds;
+      collisions += r.collisions;
       unknowns_sum += r.unknowns;
       dt_min = std::min(dt_min, r.dt);
       dt_max = std::max(dt_max, r.dt);
@@ -455,6 +456,7 @@ RunResult run(Simulation& sim, const RunOptions& options, const SampleObserver& 
                 {"pinned_clusters_total", pinned_clusters},
                 {"relative_residual_max", sim.max_ppe_residual()},
                 {"unknowns_mean", sim.steps() ? unknowns_sum / sim.steps() : 0.0}};
+  rec["collision_pairs_total"] = collisions;  // pairs the collision model acted on, all steps
   rec["neighbour_list_builds"] = list_builds;  // a list is kept while it holds every pair (Simulation::ensure_neighbours)
   rec["particles"] = {{"fluid", P.count(Kind::fluid)}, {"wall", P.count(Kind::wall)}, {"dummy", P.count(Kind::dummy)},
                       {"inflow", P.count(Kind::inflow)}, {"total", P.size()},

@@ -263,26 +263,35 @@ void Simulation::predict(double dt) {
       u_star_[i] = particles_.velocity[i] + dt * accel;
     }
   }
+  double moved2 = 0.0;
   for (Index i = 0; i < n; ++i) {
-    if (particles_.kind[i] == Kind::fluid || particles_.kind[i] == Kind::inflow) particles_.position[i] += dt * u_star_[i];
+    if (particles_.kind[i] != Kind::fluid && particles_.kind[i] != Kind::inflow) continue;
+    const Vec2 dx = dt * u_star_[i];
+    particles_.position[i] += dx;
+    moved2 = std::max(moved2, dx.squaredNorm());
   }
-  if (num.collision.enabled) collide(dt);
+  if (num.collision.enabled) collide(dt, std::sqrt(moved2));
 }
 
 // Collision model (Koshizuka's reference MPS code): a fluid particle approaching a neighbour
 // closer than distance * l0 loses (1 + e)/2 of the approach velocity (e against a wall, whose
 // velocity is held), which keeps pairs from collapsing in splashes without touching the bulk.
-void Simulation::collide(double dt) {
+void Simulation::collide(double dt, double moved) {
   const Index n = particles_.size();
   const Numerics& num = scene_.numerics;
   const double d_col = num.collision.distance * num.l0;
   const double e = num.collision.restitution;
+  // A particle whose nearest neighbour at the step's start was further than d_col + 2 moved
+  // (moved: the prediction's largest displacement) has none within d_col now, so its pairs are
+  // not visited: nearly every particle. The relative margin 1e-9 is far above the round-off of
+  // the distances (1e-16), so no pair the visit would have taken is skipped.
+  const double reach = (d_col + 2.0 * moved) * (1.0 + 1e-9);
   std::vector<Vec2>& du = velocity_change_;
   du.assign(n, Vec2::Zero());
   long count = 0;
 #pragma omp parallel for schedule(static) reduction(+ : count)
   for (Index i = 0; i < n; ++i) {
-    if (particles_.kind[i] != Kind::fluid) continue;
+    if (particles_.kind[i] != Kind::fluid || nearest_[i] > reach * reach) continue;
     for (const Index j : verlet_.list().of(i)) {
       if (particles_.kind[j] == Kind::dummy) continue;
       const Vec2 r = particles_.position[j] - particles_.position[i];

@@ -120,7 +120,7 @@ class Simulation {
   void tabulate_pairs();
   void compute_wall_references();
   void update_skip();
-  void collide(double dt);
+  void collide(double dt, double moved);
   void apply_open_boundaries();
   void predict(double dt);
   void detect_free_surface();
@@ -149,7 +149,7 @@ class Simulation {
   std::vector<double> n_star_, n_start_;
   std::vector<char> free_surface_, unknown_;
   std::vector<double> source_values_, zeros_;
-  std::vector<double> nearest_;      // squared distance of each particle to its nearest neighbour
+  std::vector<double> nearest_;      // squared distance of each particle to its nearest neighbour at the step's start
   std::vector<Vec2> velocity_change_;  // collision and correction scratch
   Eigen::VectorXd ppe_solution_;
   PpeSystem ppe_;
