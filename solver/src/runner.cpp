@@ -366,7 +366,7 @@ RunResult run(Simulation& sim, const RunOptions& options, const SampleObserver& 
   };
 
   RunResult result;
-  long iterations_max = 0, pinned_steps = 0, pinned_clusters = 0, wall_crossings = 0, list_builds = 0, collisions = 0;
+  long iterations_max = 0, pinned_steps = 0, pinned_clusters = 0, wall_crossings = 0, list_builds = 0, collisions = 0, setups = 0;
   double unknowns_sum = 0.0;
   double dt_min = 1e300, dt_max = 0.0;
   double last_progress = -1.0;
@@ -402,6 +402,7 @@ RunResult run(Simulation& sim, const RunOptions& options, const SampleObserver& 
       wall_crossings += r.wall_crossings;
       list_builds += r.neighbour_rebuilds;
       collisions += r.collisions;
+      setups += r.solve.setups;
       unknowns_sum += r.unknowns;
       dt_min = std::min(dt_min, r.dt);
       dt_max = std::max(dt_max, r.dt);
@@ -452,6 +453,7 @@ RunResult run(Simulation& sim, const RunOptions& options, const SampleObserver& 
                 {"iterations_total", sim.total_ppe_iterations()},
                 {"iterations_mean", sim.steps() ? double(sim.total_ppe_iterations()) / sim.steps() : 0.0},
                 {"iterations_max", iterations_max},
+                {"preconditioner_setups", setups},
                 {"pinned_reference_steps", pinned_steps},
                 {"pinned_clusters_total", pinned_clusters},
                 {"relative_residual_max", sim.max_ppe_residual()},
