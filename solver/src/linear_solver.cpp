@@ -117,13 +117,20 @@ struct ZeroStartSpai0 : amgcl::relaxation::spai0<Backend> {
 // O(sqrt N) in 2D. Measured on a PPE of the 24,900-particle dam-break benchmark (27.4 entries a
 // row, tolerance 1e-8, one thread, AMGCL's runtime interface): Ruge-Stueben + SPAI-0 took 6
 // iterations, a 26 ms setup and a 26 ms solve, against 10, 83 ms and 38 ms for smoothed
-// aggregation + SPAI-0 (Gauss-Seidel smoothing was no faster and is serial below 4 threads). The PPE matrix
+// aggregation + SPAI-0 (Gauss-Seidel smoothing was no faster and is serial below 4 threads). On a
+// PPE of the same case at t = 0.16 s (28.4 entries a row, 10 iterations) none of these beat it in
+// set-up plus solve: strong-coupling threshold 0.1 or 0.5, no interpolation truncation, two pre-
+// and post-smoothing steps, a coarsest level of 500 or 10,000 rows, damped Jacobi, Chebyshev,
+// ILU(0) or Gauss-Seidel smoothing, smoothed aggregation, a single-precision hierarchy. The PPE matrix
 // is symmetric, so its column-major arrays are also its compressed rows, and CG runs on them in
 // place. The hierarchy is kept from solve to solve while the system keeps its size (the
 // simulation assembles every particle, see PpeRows): the PPE of the next step differs little,
 // and a preconditioner built for one step preconditions the next few nearly as well (Demidov &
 // Shevchenko 2012, cited in AMGCL's make_solver). Its setup, about a third of a fresh solve,
-// is then paid once in several steps. CG stays exact: only its iteration count can grow, and
+// is then paid once in several steps. (Refreshing a kept hierarchy instead, AMGCL's rebuild: new
+// coarse operators on the old transfer operators, cost more than it saved: the 24,900-particle dam
+// break to 0.25 s took 123 s of PPE solve with a refresh once a kept hierarchy had needed 6
+// iterations more, against 104 s with this rule, at 12.0 and 12.1 iterations a step.) CG stays exact: only its iteration count can grow, and
 // the hierarchy is rebuilt when it does (kRebuildGrowth), after kMaxReuse solves at most, or at
 // once if a solve with a kept one fails.
 class AmgConjugateGradient final : public LinearSolver {

@@ -105,16 +105,15 @@ struct Cloud {
   mps::NeighbourList list;
 };
 
-Cloud jittered_cloud(unsigned seed, double jitter) {
+Cloud jittered_cloud(unsigned seed, double jitter, int n = 24, int surface_rows = 2) {
   const double l0 = 0.1;
   Cloud c;
   std::mt19937 gen(seed);
   std::uniform_real_distribution<double> u(-jitter * l0, jitter * l0);
-  const int n = 24;
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) {
       c.x.emplace_back(a * l0 + u(gen), b * l0 + u(gen));
-      const bool surface = b >= n - 2;
+      const bool surface = b >= n - surface_rows;
       c.unknown.push_back(!surface);
       c.value.push_back(0.0);
       c.source.push_back(surface ? 0.0 : -1.0 - 0.01 * a);
@@ -182,6 +181,34 @@ TEST(Ppe, KeptAmgHierarchyFollowsTheChangingMatrix) {
     EXPECT_LT((p - reference).norm(), 1e-8 * reference.norm()) << "solve " << step;
   }
   EXPECT_LT(setups, 6) << "the hierarchy was never kept, so the kept path went untested";
+}
+
+// A hierarchy with coarse levels (4,096 rows: AMGCL solves fewer than 3,000 directly) kept over
+// four systems that are the same, then systems whose particles move and whose free surface (the
+// Dirichlet rows) changes from one to the next, as in a flowing dam break, which make it build
+// anew. Every answer must be the exact one's, whatever the path.
+TEST(Ppe, MultilevelAmgHierarchyKeptOrBuiltStaysExact) {
+  if (!mps::linear_solver_available(mps::LinearSolverType::amg_cg)) GTEST_SKIP() << "no AMGCL in this build";
+  mps::LinearSolverSpec amg_spec, exact_spec;
+  amg_spec.type = mps::LinearSolverType::amg_cg;
+  amg_spec.tolerance = 1e-10;
+  exact_spec.type = mps::LinearSolverType::cholmod;
+  auto amg = mps::make_linear_solver(amg_spec);
+  int setups = 0, kept = 0;
+  for (unsigned step = 0; step < 12; ++step) {
+    const bool calm = step < 4;
+    const Cloud c = jittered_cloud(calm ? 300 : 300 + step, calm ? 0.05 : 0.3, 64, calm ? 2 : 2 + static_cast<int>(step % 4));
+    const mps::PpeSystem sys = assembled(c, "standard", mps::PpeRows::every_particle);
+    Eigen::VectorXd p = Eigen::VectorXd::Zero(sys.rhs.size()), reference = p;
+    const auto rep = amg->solve(sys.matrix, sys.rhs, p);
+    setups += rep.setups;
+    kept += rep.setups == 0;
+    ASSERT_TRUE(rep.converged) << "solve " << step;
+    ASSERT_TRUE(mps::make_linear_solver(exact_spec)->solve(sys.matrix, sys.rhs, reference).converged);
+    EXPECT_LT((p - reference).norm(), 1e-8 * reference.norm()) << "solve " << step;
+  }
+  EXPECT_GE(kept, 3) << "the calm systems did not keep the hierarchy";
+  EXPECT_GE(setups, 2) << "the changing systems never made it build anew";
 }
 
 }  // namespace
