@@ -72,12 +72,23 @@ void assemble_ppe(const LaplacianScheme& scheme, const OperatorSupport& support,
                   PpeRows rows) {
   const Index n = static_cast<Index>(unknown.size());
   const bool every = rows == PpeRows::every_particle;
-  out.unknown_of.assign(n, -1);
-  out.particle_of.clear();
   out.unknowns = 0;
-  for (Index i = 0; i < n; ++i) {
-    if (unknown[i]) ++out.unknowns;
-    if (unknown[i] || every) {
+  if (every) {  // row i is particle i
+    out.unknown_of.resize(n);
+    out.particle_of.resize(n);
+    Index unknowns = 0;
+#pragma omp parallel for schedule(static) reduction(+ : unknowns)
+    for (Index i = 0; i < n; ++i) {
+      out.unknown_of[i] = out.particle_of[i] = i;
+      unknowns += unknown[i] != 0;
+    }
+    out.unknowns = unknowns;
+  } else {
+    out.unknown_of.assign(n, -1);
+    out.particle_of.clear();
+    for (Index i = 0; i < n; ++i) {
+      if (!unknown[i]) continue;
+      ++out.unknowns;
       out.unknown_of[i] = static_cast<Index>(out.particle_of.size());
       out.particle_of.push_back(i);
     }
@@ -104,6 +115,7 @@ void assemble_ppe(const LaplacianScheme& scheme, const OperatorSupport& support,
   int* inner = A.innerIndexPtr();
   double* value = A.valuePtr();
   out.row_length.resize(m);
+  out.diagonal.resize(m);
   out.couples_dirichlet.assign(m, 0);
   std::size_t dirichlet = 0;
 #pragma omp parallel reduction(+ : dirichlet)
@@ -118,6 +130,7 @@ void assemble_ppe(const LaplacianScheme& scheme, const OperatorSupport& support,
         col[0] = row;
         val[0] = 1.0;
         out.row_length[row] = 1;
+        out.diagonal[row] = 1.0;
         out.rhs[row] = dirichlet_value[i];
         continue;
       }
@@ -151,6 +164,7 @@ void assemble_ppe(const LaplacianScheme& scheme, const OperatorSupport& support,
         col[k++] = row;
       }
       val[diagonal_at] = diagonal;
+      out.diagonal[row] = diagonal;  // the stencil never lists i itself: no other entry joins it
       if (!sorted) {
         std::vector<std::pair<Index, double>> entries;
         for (Index e = 0; e < k; ++e) entries.emplace_back(col[e], val[e]);
@@ -176,11 +190,7 @@ void assemble_ppe(const LaplacianScheme& scheme, const OperatorSupport& support,
     // thread count).
     double sum = 0.0;
     for (Index row = 0; row < m; ++row) {
-      if (!unknown[out.particle_of[row]]) continue;
-      const Index* col = inner + out.slot[row];
-      for (Index e = 0; e < out.row_length[row]; ++e) {
-        if (col[e] == row) sum += value[out.slot[row] + e];
-      }
+      if (unknown[out.particle_of[row]]) sum += out.diagonal[row];
     }
     const double d = out.unknowns > 0 ? sum / out.unknowns : 1.0;
     for (Index row = 0; row < m; ++row) {

@@ -223,6 +223,7 @@ void Simulation::restore(const SimulationState& s) {
 
 double Simulation::next_dt() const {
   double u_max = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : u_max)
   for (Index i = 0; i < particles_.size(); ++i) {
     if (particles_.kind[i] == Kind::fluid) u_max = std::max(u_max, particles_.velocity[i].norm());
   }
@@ -263,7 +264,9 @@ void Simulation::predict(double dt) {
       u_star_[i] = particles_.velocity[i] + dt * accel;
     }
   }
+  // Per-particle work and a maximum (exact in any order): the same for every thread count.
   double moved2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : moved2)
   for (Index i = 0; i < n; ++i) {
     if (particles_.kind[i] != Kind::fluid && particles_.kind[i] != Kind::inflow) continue;
     const Vec2 dx = dt * u_star_[i];
@@ -307,6 +310,7 @@ void Simulation::collide(double dt, double moved) {
       ++count;
     }
   }
+#pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     if (du[i].squaredNorm() == 0.0) continue;
     u_star_[i] += du[i];
@@ -481,6 +485,7 @@ void Simulation::solve_pressure(double dt) {
     const Index rows = static_cast<Index>(ppe_.particle_of.size());
     Eigen::VectorXd& p = ppe_solution_;
     p.resize(rows);
+#pragma omp parallel for schedule(static)
     for (Index r = 0; r < rows; ++r) {
       const Index i = ppe_.particle_of[r];
       p[r] = unknown_[i] ? particles_.pressure[i] : 0.0;  // warm start
@@ -522,6 +527,7 @@ void Simulation::solve_pressure(double dt) {
     throw BlowUp(BlowUp::Mode::solver, s.str());
   }
   std::fill(particles_.pressure.begin(), particles_.pressure.end(), 0.0);
+#pragma omp parallel for schedule(static)
   for (Index r = 0; r < m; ++r) {
     const Index i = ppe_.particle_of[r];
     if (!unknown_[i]) continue;  // Dirichlet and outside the PPE: p = 0 exactly
@@ -670,10 +676,14 @@ const StepReport& Simulation::step() {
   check(dt);
   last_.times.checks += seconds_since(t0);
 
+  Index walls_in_ppe = 0, free_surface = 0;
+#pragma omp parallel for schedule(static) reduction(+ : walls_in_ppe, free_surface)
   for (Index i = 0; i < particles_.size(); ++i) {
-    if (particles_.kind[i] == Kind::wall && unknown_[i]) ++last_.walls_in_ppe;
-    if (free_surface_[i]) ++last_.free_surface;
+    walls_in_ppe += particles_.kind[i] == Kind::wall && unknown_[i];
+    free_surface += free_surface_[i] != 0;
   }
+  last_.walls_in_ppe = walls_in_ppe;
+  last_.free_surface = free_surface;
   last_.fluid = particles_.count(Kind::fluid);
   apply_open_boundaries();
   time_ += dt;

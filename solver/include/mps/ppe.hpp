@@ -48,6 +48,7 @@ struct PpeSystem {
   // slot starts in the matrix storage before packing, and its length.
   std::vector<std::size_t> slot;
   std::vector<Index> row_length;
+  std::vector<double> diagonal;  // each row's diagonal entry (every_particle: for the decoupled rows' mean)
 };
 
 // Which particles have a row. `unknowns`: the unknown particles only. `every_particle`: every
