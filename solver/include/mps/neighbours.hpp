@@ -1,6 +1,6 @@
 #pragma once
 // Neighbour search on a uniform cell grid; the result is a compressed (CSR) list of candidates
-// within a search radius, built once per time step.
+// within a search radius, kept over time steps while it holds every pair (VerletList).
 #include <span>
 #include <vector>
 
