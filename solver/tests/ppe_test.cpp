@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <memory>
 #include <random>
 
 #ifdef _OPENMP
@@ -158,28 +160,34 @@ TEST(Ppe, AssemblyIsTheSameForEveryThreadCount) {
   }
 }
 
-// A kept AMG hierarchy preconditions later systems of the same size whose entries and storage
-// have changed (it holds a view of the current matrix, re-pointed at every solve): the answer
-// must still be the exact reference's, solve after solve.
-TEST(Ppe, KeptAmgHierarchyFollowsTheChangingMatrix) {
-  if (!mps::linear_solver_available(mps::LinearSolverType::amg_cg)) GTEST_SKIP() << "no AMGCL in this build";
+// Solves the systems of clouds 0 .. count-1 with one AMG-CG solver, each against the exact
+// (CHOLMOD) answer, and counts the solves that built a new hierarchy. A fresh system object each
+// time, so the matrix storage is somewhere else.
+int amg_setups_over(unsigned count, const std::function<Cloud(unsigned)>& cloud_of) {
   mps::LinearSolverSpec amg_spec, exact_spec;
   amg_spec.type = mps::LinearSolverType::amg_cg;
   amg_spec.tolerance = 1e-10;
   exact_spec.type = mps::LinearSolverType::cholmod;
   auto amg = mps::make_linear_solver(amg_spec);
   int setups = 0;
-  for (unsigned step = 0; step < 6; ++step) {
-    const Cloud c = jittered_cloud(100 + step, 0.05 + 0.03 * step);
-    // A fresh system object each time, so the matrix storage is somewhere else.
-    auto sys = std::make_unique<mps::PpeSystem>(assembled(c, "standard", mps::PpeRows::every_particle));
+  for (unsigned step = 0; step < count; ++step) {
+    auto sys = std::make_unique<mps::PpeSystem>(assembled(cloud_of(step), "standard", mps::PpeRows::every_particle));
     Eigen::VectorXd p = Eigen::VectorXd::Zero(sys->rhs.size()), reference = p;
     const auto rep = amg->solve(sys->matrix, sys->rhs, p);
     setups += rep.setups;
-    ASSERT_TRUE(rep.converged) << "solve " << step;
-    ASSERT_TRUE(mps::make_linear_solver(exact_spec)->solve(sys->matrix, sys->rhs, reference).converged);
+    EXPECT_TRUE(rep.converged) << "solve " << step;
+    EXPECT_TRUE(mps::make_linear_solver(exact_spec)->solve(sys->matrix, sys->rhs, reference).converged);
     EXPECT_LT((p - reference).norm(), 1e-8 * reference.norm()) << "solve " << step;
   }
+  return setups;
+}
+
+// A kept AMG hierarchy preconditions later systems of the same size whose entries and storage
+// have changed (it holds a view of the current matrix, re-pointed at every solve): the answer
+// must still be the exact reference's, solve after solve.
+TEST(Ppe, KeptAmgHierarchyFollowsTheChangingMatrix) {
+  if (!mps::linear_solver_available(mps::LinearSolverType::amg_cg)) GTEST_SKIP() << "no AMGCL in this build";
+  const int setups = amg_setups_over(6, [](unsigned step) { return jittered_cloud(100 + step, 0.05 + 0.03 * step); });
   EXPECT_LT(setups, 6) << "the hierarchy was never kept, so the kept path went untested";
 }
 
@@ -189,25 +197,11 @@ TEST(Ppe, KeptAmgHierarchyFollowsTheChangingMatrix) {
 // anew. Every answer must be the exact one's, whatever the path.
 TEST(Ppe, MultilevelAmgHierarchyKeptOrBuiltStaysExact) {
   if (!mps::linear_solver_available(mps::LinearSolverType::amg_cg)) GTEST_SKIP() << "no AMGCL in this build";
-  mps::LinearSolverSpec amg_spec, exact_spec;
-  amg_spec.type = mps::LinearSolverType::amg_cg;
-  amg_spec.tolerance = 1e-10;
-  exact_spec.type = mps::LinearSolverType::cholmod;
-  auto amg = mps::make_linear_solver(amg_spec);
-  int setups = 0, kept = 0;
-  for (unsigned step = 0; step < 12; ++step) {
+  const int setups = amg_setups_over(12, [](unsigned step) {
     const bool calm = step < 4;
-    const Cloud c = jittered_cloud(calm ? 300 : 300 + step, calm ? 0.05 : 0.3, 64, calm ? 2 : 2 + static_cast<int>(step % 4));
-    const mps::PpeSystem sys = assembled(c, "standard", mps::PpeRows::every_particle);
-    Eigen::VectorXd p = Eigen::VectorXd::Zero(sys.rhs.size()), reference = p;
-    const auto rep = amg->solve(sys.matrix, sys.rhs, p);
-    setups += rep.setups;
-    kept += rep.setups == 0;
-    ASSERT_TRUE(rep.converged) << "solve " << step;
-    ASSERT_TRUE(mps::make_linear_solver(exact_spec)->solve(sys.matrix, sys.rhs, reference).converged);
-    EXPECT_LT((p - reference).norm(), 1e-8 * reference.norm()) << "solve " << step;
-  }
-  EXPECT_GE(kept, 3) << "the calm systems did not keep the hierarchy";
+    return jittered_cloud(calm ? 300 : 300 + step, calm ? 0.05 : 0.3, 64, calm ? 2 : 2 + static_cast<int>(step % 4));
+  });
+  EXPECT_LE(setups, 12 - 3) << "the calm systems did not keep the hierarchy";
   EXPECT_GE(setups, 2) << "the changing systems never made it build anew";
 }
 
