@@ -50,7 +50,7 @@ void Step(benchmark::State& state, const std::string& solver) {
   state.counters["particle_steps_per_second"] = benchmark::Counter(n * steps, benchmark::Counter::kIsRate);
   state.counters["ppe_iterations"] = iterations / steps;
   // Neighbour-list builds per step: the list is kept while no particle has moved half its skin,
-  // which the first steps from rest (these) never reach; whole runs build 0.7-0.8 lists a step
+  // which the first steps from rest (these) never reach; whole runs build 0.5-0.8 lists a step
   // (benchmarks/README.md), so this benchmark's neighbour share is below a run's.
   state.counters["list_builds_per_step"] = list_builds / steps;
   state.counters["dirichlet_share"] = double(dirichlet) / double(dirichlet + unknowns);

@@ -137,4 +137,3 @@ bool VerletList::update(std::span<const Vec2> positions) {
 }
 
 }  // namespace mps
-

@@ -233,7 +233,6 @@ double Simulation::next_dt() const {
   return std::min(dt, constants_.dt_viscous);
 }
 
-
 // The pairs within the largest operator radius at the current positions, with that radius's
 // weights: what every operator after the prediction reads (they all see x*).
 void Simulation::tabulate_pairs() {
@@ -359,8 +358,8 @@ void Simulation::apply_open_boundaries() {
       for (const Vec2& x : inflow_layer(*inflow, l0, x_new, layer)) {
         P.add(x, Kind::inflow, Vec2(inflow->velocity, 0.0));
         ++inflow_created_;
-        verlet_.invalidate();
       }
+      verlet_.invalidate();  // new particles
     }
   }
   if (outflow) {

@@ -45,8 +45,6 @@ class VerletList {
   // After particles were added, removed or replaced (their indices no longer match).
   void invalidate() { current_ = false; }
   const NeighbourList& list() const { return list_; }
-  double radius() const { return radius_; }
-  double half_skin() const { return half_skin_; }
 
  private:
   double radius_ = 0.0, half_skin_ = 0.0;  // m
