@@ -4,6 +4,8 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <tuple>
 
+#include "parallel.hpp"
+
 #ifdef MPS_HAVE_AMGCL
 #include <amgcl/adapter/crs_tuple.hpp>
 #include <amgcl/amg.hpp>
@@ -17,20 +19,38 @@
 namespace mps {
 namespace {
 
-// |b - A x| / |b|, in the caller's scratch vector (no allocation per solve).
-double relative_residual(const SparseMatrix& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x, Eigen::VectorXd& r) {
+// |b - A x| / |b|, in the caller's scratch vector (no allocation per solve). A symmetric A (the
+// PPE of the standard Laplacian, which CG, CHOLMOD and AMG-CG solve) is read by columns as rows:
+// r_i = sum_k A_ki x_k in parallel over i, the same terms in the same order as Eigen's
+// column-major product A x (which runs on one thread), so the same number.
+enum class Symmetry { general, symmetric };
+double relative_residual(const SparseMatrix& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x, Eigen::VectorXd& r,
+                         Symmetry symmetry) {
   r.resize(b.size());
-  r.noalias() = A * x;
+  if (symmetry == Symmetry::symmetric && A.isCompressed()) {
+    const int* start = A.outerIndexPtr();
+    const int* row = A.innerIndexPtr();
+    const double* value = A.valuePtr();
+    const Eigen::Index n = A.cols();
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double sum = 0.0;
+      for (int k = start[i]; k < start[i + 1]; ++k) sum += value[k] * x[row[k]];
+      r[i] = sum - b[i];
+    }
+  } else {
+    r.noalias() = A * x;
+    r -= b;
+  }
   const double nb = b.norm();
-  if (!(nb > 0.0)) return r.norm();
-  r -= b;
+  if (!(nb > 0.0)) return r.norm();  // b = 0: |A x|
   return r.norm() / nb;
 }
 
 // An Eigen Krylov solver with the Jacobi (diagonal) preconditioner, warm-started from x:
 // conjugate gradients for the symmetric PPE, BiCGSTAB for the non-symmetric one of the corrected
 // and LSMPS Laplacians.
-template <class EigenSolver>
+template <class EigenSolver, Symmetry kSymmetry>
 class EigenKrylov final : public LinearSolver {
  public:
   EigenKrylov(const LinearSolverSpec& spec, std::string_view name) : spec_(spec), name_(name) {}
@@ -47,7 +67,7 @@ class EigenKrylov final : public LinearSolver {
     x = solver_.solveWithGuess(b, x);
     SolveReport r;
     r.iterations = static_cast<int>(solver_.iterations());
-    r.relative_residual = relative_residual(A, b, x, residual_);
+    r.relative_residual = relative_residual(A, b, x, residual_, kSymmetry);
     // Eigen stops on its recurrence residual, which drifts from the true one on a singular or
     // badly conditioned system (measured: "converged" at a true residual of 11.7 on a closed box
     // beside an open tank); a solve counts as converged only if the true residual is within 10x
@@ -63,8 +83,9 @@ class EigenKrylov final : public LinearSolver {
   Eigen::VectorXd residual_;
 };
 using ConjugateGradientJacobi =
-    EigenKrylov<Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>>;
-using BiCgStabJacobi = EigenKrylov<Eigen::BiCGSTAB<SparseMatrix, Eigen::DiagonalPreconditioner<double>>>;
+    EigenKrylov<Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>,
+                Symmetry::symmetric>;
+using BiCgStabJacobi = EigenKrylov<Eigen::BiCGSTAB<SparseMatrix, Eigen::DiagonalPreconditioner<double>>, Symmetry::general>;
 
 // Sparse Cholesky (CHOLMOD, supernodal): the exact reference the iterative solvers are checked against.
 class Cholmod final : public LinearSolver {
@@ -78,7 +99,7 @@ class Cholmod final : public LinearSolver {
     if (llt_.info() != Eigen::Success) return r;  // not positive definite
     x = llt_.solve(b);
     r.iterations = 1;
-    r.relative_residual = relative_residual(A, b, x, residual_);
+    r.relative_residual = relative_residual(A, b, x, residual_, Symmetry::symmetric);
     // A direct solve is judged by its residual against the same tolerance as CG.
     r.converged = x.allFinite() && r.relative_residual <= std::max(spec_.tolerance, 1e-10);
     return r;
@@ -200,7 +221,7 @@ class AmgConjugateGradient final : public LinearSolver {
       r.setups = 1;
     }
     for (std::ptrdiff_t i = 0; i < n; ++i) x[i] = solution_[i];
-    r.relative_residual = relative_residual(A, b, x, residual_);
+    r.relative_residual = relative_residual(A, b, x, residual_, Symmetry::symmetric);
     r.converged = ok && x.allFinite() && r.relative_residual <= 10.0 * spec_.tolerance;
     return r;
   }

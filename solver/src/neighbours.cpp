@@ -126,7 +126,7 @@ bool VerletList::update(std::span<const Vec2> positions) {
   const Index n = static_cast<Index>(positions.size());
   if (current_ && static_cast<Index>(built_at_.size()) == n) {
     double moved2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : moved2)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk) reduction(max : moved2)
     for (Index i = 0; i < n; ++i) moved2 = std::max(moved2, (positions[i] - built_at_[i]).squaredNorm());
     if (moved2 <= half_skin_ * half_skin_) return false;
   }

@@ -35,7 +35,7 @@ void build_kernel_pairs(const Kernel& kernel, const Kernel* inner, std::span<con
   out.offset[0] = 0;
   // Count, then fill: both passes are parallel over particles and the table is the same for
   // every thread count.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index i = 0; i < n; ++i) {
     const Vec2 xi = position[i];
     Index count = 0;
@@ -48,7 +48,7 @@ void build_kernel_pairs(const Kernel& kernel, const Kernel* inner, std::span<con
   detail::resize_with_headroom(out.weight, pairs);
   if (inner) detail::resize_with_headroom(out.inner_weight, pairs);
   else out.inner_weight.clear();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index i = 0; i < n; ++i) {
     const Vec2 xi = position[i];
     Index k = out.offset[i];
@@ -84,7 +84,7 @@ double number_density_at(const OperatorSupport& s, Index i) {
 
 void number_density(const OperatorSupport& s, std::span<double> out) {
   const Index n = static_cast<Index>(s.position.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index i = 0; i < n; ++i) out[i] = number_density_at(s, i);
 }
 

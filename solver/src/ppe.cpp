@@ -77,7 +77,7 @@ void assemble_ppe(const LaplacianScheme& scheme, const OperatorSupport& support,
     out.unknown_of.resize(n);
     out.particle_of.resize(n);
     Index unknowns = 0;
-#pragma omp parallel for schedule(static) reduction(+ : unknowns)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk) reduction(+ : unknowns)
     for (Index i = 0; i < n; ++i) {
       out.unknown_of[i] = out.particle_of[i] = i;
       unknowns += unknown[i] != 0;
@@ -121,7 +121,7 @@ void assemble_ppe(const LaplacianScheme& scheme, const OperatorSupport& support,
 #pragma omp parallel reduction(+ : dirichlet)
   {
     LaplacianScheme::Coefficients c;
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, detail::kParticleChunk)
     for (Index row = 0; row < m; ++row) {
       const Index i = out.particle_of[row];
       Index* col = inner + out.slot[row];

@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "mps/geometry.hpp"
+#include "parallel.hpp"
 
 namespace mps {
 namespace {
@@ -223,7 +224,7 @@ void Simulation::restore(const SimulationState& s) {
 
 double Simulation::next_dt() const {
   double u_max = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : u_max)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk) reduction(max : u_max)
   for (Index i = 0; i < particles_.size(); ++i) {
     if (particles_.kind[i] == Kind::fluid) u_max = std::max(u_max, particles_.velocity[i].norm());
   }
@@ -255,7 +256,7 @@ void Simulation::predict(double dt) {
 #pragma omp parallel
   {
     LaplacianScheme::Coefficients scratch;
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, detail::kParticleChunk)
     for (Index i = 0; i < n; ++i) {
       if (particles_.kind[i] != Kind::fluid) continue;
       Vec2 accel = g;
@@ -265,7 +266,7 @@ void Simulation::predict(double dt) {
   }
   // Per-particle work and a maximum (exact in any order): the same for every thread count.
   double moved2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : moved2)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk) reduction(max : moved2)
   for (Index i = 0; i < n; ++i) {
     if (particles_.kind[i] != Kind::fluid && particles_.kind[i] != Kind::inflow) continue;
     const Vec2 dx = dt * u_star_[i];
@@ -291,7 +292,7 @@ void Simulation::collide(double dt, double moved) {
   std::vector<Vec2>& du = velocity_change_;
   du.assign(n, Vec2::Zero());
   long count = 0;
-#pragma omp parallel for schedule(static) reduction(+ : count)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk) reduction(+ : count)
   for (Index i = 0; i < n; ++i) {
     if (particles_.kind[i] != Kind::fluid || nearest_[i] > reach * reach) continue;
     for (const Index j : verlet_.list().of(i)) {
@@ -309,7 +310,7 @@ void Simulation::collide(double dt, double moved) {
       ++count;
     }
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index i = 0; i < n; ++i) {
     if (du[i].squaredNorm() == 0.0) continue;
     u_star_[i] += du[i];
@@ -404,7 +405,7 @@ void Simulation::detect_free_surface() {
   const double flat_wall = num.walls == WallTreatment::one_row ? constants_.wall_density_ref : n0;
   const Kernel lap_kernel(num.kernel, num.re_laplacian * num.l0);
   const OperatorSupport lap_support = support_of(lap_kernel, constants_.laplacian_ref, particles_.position, verlet_.list(), {}, &pairs_);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index i = 0; i < n; ++i) {
     const Kind k = particles_.kind[i];
     if (skip_[i]) continue;  // dummy rows, inflow layers behind the section
@@ -441,7 +442,7 @@ void Simulation::solve_pressure(double dt) {
                                           particles_.position, verlet_.list(), skip_, &pairs_);
   const bool need_div = source_->needs_divergence();
   const double rho = scene_.fluid.density;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index i = 0; i < n; ++i) {
     if (!unknown_[i]) continue;
     SourceInputs in;
@@ -484,7 +485,7 @@ void Simulation::solve_pressure(double dt) {
     const Index rows = static_cast<Index>(ppe_.particle_of.size());
     Eigen::VectorXd& p = ppe_solution_;
     p.resize(rows);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
     for (Index r = 0; r < rows; ++r) {
       const Index i = ppe_.particle_of[r];
       p[r] = unknown_[i] ? particles_.pressure[i] : 0.0;  // warm start
@@ -526,7 +527,7 @@ void Simulation::solve_pressure(double dt) {
     throw BlowUp(BlowUp::Mode::solver, s.str());
   }
   std::fill(particles_.pressure.begin(), particles_.pressure.end(), 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index r = 0; r < m; ++r) {
     const Index i = ppe_.particle_of[r];
     if (!unknown_[i]) continue;  // Dirichlet and outside the PPE: p = 0 exactly
@@ -545,13 +546,13 @@ void Simulation::correct(double dt) {
   const double scale = dt / scene_.fluid.density;
   std::vector<Vec2>& du = velocity_change_;
   du.assign(n, Vec2::Zero());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index i = 0; i < n; ++i) {
     if (particles_.kind[i] != Kind::fluid) continue;
     du[i] = -scale * gradient_->gradient(grad, i, particles_.pressure);
   }
   double u_max = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : u_max)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk) reduction(max : u_max)
   for (Index i = 0; i < n; ++i) {
     if (particles_.kind[i] != Kind::fluid) continue;
     particles_.velocity[i] = u_star_[i] + du[i];
@@ -571,14 +572,14 @@ void Simulation::check(double dt) {
   // diagnostic is the same for every thread count.
   constexpr Index kNone = std::numeric_limits<Index>::max();
   Index bad = kNone;
-#pragma omp parallel for schedule(static) reduction(min : bad)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk) reduction(min : bad)
   for (Index i = 0; i < n; ++i) {
     if (!P.position[i].allFinite() || !P.velocity[i].allFinite() || !std::isfinite(P.pressure[i])) bad = std::min(bad, i);
   }
   if (bad != kNone)
     throw BlowUp(BlowUp::Mode::non_finite, describe("a non-finite position, velocity or pressure", bad, P, time_ + dt, steps_));
   const double speed_limit = scene_.limits.max_speed_factor * constants_.velocity_scale;
-#pragma omp parallel for schedule(static) reduction(min : bad)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk) reduction(min : bad)
   for (Index i = 0; i < n; ++i) {
     if (P.kind[i] == Kind::fluid && P.velocity[i].norm() > speed_limit) bad = std::min(bad, i);
   }
@@ -591,7 +592,7 @@ void Simulation::check(double dt) {
   // Wall crossings: fluid particles whose move this step crossed a wall segment. They stop the
   // run, or, with limits.wall_crossing_is_error false, are counted (a one-row wall's leaks).
   Index crossings = 0;
-#pragma omp parallel for schedule(static) reduction(min : bad) reduction(+ : crossings)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk) reduction(min : bad) reduction(+ : crossings)
   for (Index i = 0; i < n; ++i) {
     if (P.kind[i] != Kind::fluid) continue;
     for (const Index j : verlet_.list().of(i)) {
@@ -618,7 +619,7 @@ const StepReport& Simulation::step() {
   // particle's nearest distance in parallel, then the first closest in index order.
   const Index n_all = particles_.size();
   nearest_.resize(n_all);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index i = 0; i < n_all; ++i) {
     double d2 = std::numeric_limits<double>::infinity();
     for (const Index j : verlet_.list().of(i)) d2 = std::min(d2, (particles_.position[j] - particles_.position[i]).squaredNorm());
@@ -676,7 +677,7 @@ const StepReport& Simulation::step() {
   last_.times.checks += seconds_since(t0);
 
   Index walls_in_ppe = 0, free_surface = 0;
-#pragma omp parallel for schedule(static) reduction(+ : walls_in_ppe, free_surface)
+#pragma omp parallel for schedule(dynamic, detail::kParticleChunk) reduction(+ : walls_in_ppe, free_surface)
   for (Index i = 0; i < particles_.size(); ++i) {
     walls_in_ppe += particles_.kind[i] == Kind::wall && unknown_[i];
     free_surface += free_surface_[i] != 0;
