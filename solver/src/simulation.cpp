@@ -615,16 +615,30 @@ const StepReport& Simulation::step() {
   const Numerics& num = scene_.numerics;
   auto t0 = Clock::now();
   last_.neighbour_rebuilds = verlet_.update(particles_.position) ? 1 : 0;
-  // Closest pair: particles at a small fraction of l0 mean the state has collapsed. Each
-  // particle's nearest distance in parallel, then the first closest in index order.
+  // One pass over the list at x^n gives each particle's nearest distance (particles at a small
+  // fraction of l0 mean the state has collapsed; the collision model skips the isolated ones)
+  // and, if the PPE source needs it, the number density n^n: number_density's sum, the list's
+  // pairs within the density radius in the list's order, so the same number.
   const Index n_all = particles_.size();
   nearest_.resize(n_all);
+  const bool step_start_density = source_->needs_step_start_density();
+  if (step_start_density) n_start_.resize(n_all);
+  else n_start_.clear();
+  const Kernel density(num.kernel, num.re_density * num.l0);
+  const double density_r2 = density.radius() * density.radius();
 #pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index i = 0; i < n_all; ++i) {
-    double d2 = std::numeric_limits<double>::infinity();
-    for (const Index j : verlet_.list().of(i)) d2 = std::min(d2, (particles_.position[j] - particles_.position[i]).squaredNorm());
+    const Vec2 xi = particles_.position[i];
+    double d2 = std::numeric_limits<double>::infinity(), n_i = 0.0;
+    for (const Index j : verlet_.list().of(i)) {
+      const double r2 = (particles_.position[j] - xi).squaredNorm();
+      d2 = std::min(d2, r2);
+      if (step_start_density && r2 < density_r2) n_i += density(std::sqrt(r2));
+    }
     nearest_[i] = d2;
+    if (step_start_density) n_start_[i] = n_i;
   }
+  // The first closest in index order.
   double d2_min = std::numeric_limits<double>::infinity();
   Index closest = -1;
   for (Index i = 0; i < n_all; ++i) {
@@ -643,14 +657,6 @@ const StepReport& Simulation::step() {
   x_start_ = particles_.position;
 
   t0 = Clock::now();
-  if (source_->needs_step_start_density()) {
-    n_start_.resize(particles_.size());
-    mps::number_density(support_of(Kernel(num.kernel, num.re_density * num.l0), constants_.density_ref, particles_.position,
-                              verlet_.list(), {}),
-                   n_start_);
-  } else {
-    n_start_.clear();
-  }
   predict(dt);
   last_.times.prediction += seconds_since(t0);
 

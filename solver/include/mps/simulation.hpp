@@ -20,7 +20,9 @@ struct BlowUp : Error {
 };
 const char* to_string(BlowUp::Mode mode);
 
-// Wall-clock seconds spent in each stage.
+// Wall-clock seconds spent in each stage. neighbour_search holds the list's updates and the pass
+// over it at the step's start (nearest distances, and the number density n^n where the PPE source
+// needs it).
 struct StageTimes {
   double neighbour_search = 0, prediction = 0, density_surface = 0, ppe_assembly = 0, ppe_solve = 0, correction = 0, checks = 0;
   StageTimes& operator+=(const StageTimes& o);
