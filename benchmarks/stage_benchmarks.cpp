@@ -4,6 +4,9 @@
 // Dirichlet (free-surface) particles.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include <cmath>
 #include <memory>
@@ -69,6 +72,22 @@ void Step(benchmark::State& state, const std::string& solver) {
 void BM_Step_CG(benchmark::State& state) { Step(state, "cg_jacobi"); }
 void BM_Step_Cholmod(benchmark::State& state) { Step(state, "cholmod"); }
 void BM_Step_AMG(benchmark::State& state) { Step(state, "amg_cg"); }
+
+// The AMG step at state.range(1) threads, for issue #8's two-thread speed-up: one run holds the
+// one- and two-thread figures of a size, and with --benchmark_enable_random_interleaving (track.py
+// --speedup) their repetitions alternate in random order, so the drift of this machine's speed
+// from minute to minute (+-15 % between runs a few minutes apart, benchmarks/README.md) falls on
+// both thread counts alike instead of on their ratio.
+void BM_Step_AMG_Threads(benchmark::State& state) {
+#ifdef _OPENMP
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  Step(state, "amg_cg");
+  omp_set_num_threads(before);
+#else
+  state.SkipWithError("built without OpenMP");
+#endif
+}
 
 void BM_NeighbourSearch(benchmark::State& state) {
   auto sim = prepared(static_cast<double>(state.range(0)), "cg_jacobi", 1);
@@ -156,3 +175,10 @@ BENCHMARK(BM_PpeAssembly)->Arg(10000)->Arg(40000)->Arg(160000)->Unit(benchmark::
 BENCHMARK(BM_Step_CG)->Arg(10000)->Arg(24000)->Arg(40000)->Arg(160000)->Iterations(5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_Cholmod)->Arg(10000)->Arg(40000)->Iterations(5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Step_AMG)->Arg(10000)->Arg(24000)->Arg(40000)->Arg(160000)->Arg(640000)->Iterations(20)->Unit(benchmark::kMillisecond);
+// Wall time (UseRealTime): a second thread shows in it, not in the main thread's CPU time.
+BENCHMARK(BM_Step_AMG_Threads)
+    ->ArgNames({"N", "omp_threads"})
+    ->ArgsProduct({{160000, 640000}, {1, 2}})
+    ->Iterations(20)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);

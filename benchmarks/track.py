@@ -4,9 +4,12 @@
     /usr/bin/python3 benchmarks/track.py [--quick] [--filter REGEX] [--repetitions N]
         [--binary build/release/bin/mps_benchmarks] [--history benchmarks/history]
         [--baseline FILE] [--threshold 0.10] [--trends DIR] [--from-json FILE] [--compare-py]
+    /usr/bin/python3 benchmarks/track.py --speedup      # issue #8's two-thread speed-up
 
 1. runs the binary with `--benchmark_repetitions=N --benchmark_out=<tmp> --benchmark_out_format=json`
-   (and `--benchmark_filter=REGEX`), with OMP_NUM_THREADS=1 unless --threads says otherwise;
+   (and `--benchmark_filter=REGEX`), with OMP_NUM_THREADS=1 unless --threads says otherwise
+   (`--speedup`: only BM_Step_AMG_Threads, which sets one and two threads itself, with
+   `--benchmark_enable_random_interleaving=true`);
    `--from-json FILE` records an existing Google Benchmark JSON output instead of running anything;
 2. stores it, with the git revision, compiler, machine (hostname, CPU model, cores) and date, as
    `<history>/<UTC timestamp>_<revision>.json` (schema `mpsvv-benchmark-run/1`, described in
@@ -102,10 +105,12 @@ def binary_info(binary: Path) -> dict:
 
 def comparable(run: dict, meta: dict) -> bool:
     """Runs are compared only when taken alike: the same minimum time per repetition (it sets the
-    iterations, and one-off costs such as a first allocation weigh more in fewer) and threads."""
+    iterations, and one-off costs such as a first allocation weigh more in fewer), threads, and
+    interleaved repetitions (--speedup) or not."""
     m = run.get("mpsvv", {})
-    return (m.get("options", {}).get("min_time_s") == meta.get("options", {}).get("min_time_s")
-            and str(m.get("threads")) == str(meta.get("threads")))
+    mo, o = m.get("options", {}), meta.get("options", {})
+    return (mo.get("min_time_s") == o.get("min_time_s") and str(m.get("threads")) == str(meta.get("threads"))
+            and bool(mo.get("interleaved")) == bool(o.get("interleaved")))
 
 
 def compiler_info(binary: Path) -> dict:
@@ -367,9 +372,11 @@ def plot_trends(runs: list[tuple[Path, dict]], out_dir: Path, flagged: set[str] 
 # Running and recording
 # ---------------------------------------------------------------------------------------------
 def run_binary(binary: Path, out_json: Path, repetitions: int, flt: str | None, min_time: float | None,
-               threads: int | None) -> int:
+               threads: int | None, interleave: bool = False) -> int:
     cmd = [str(binary), f"--benchmark_repetitions={repetitions}", f"--benchmark_out={out_json}",
            "--benchmark_out_format=json"]
+    if interleave:
+        cmd.append("--benchmark_enable_random_interleaving=true")
     if flt:
         cmd.append(f"--benchmark_filter={flt}")
     if min_time is not None:
@@ -405,6 +412,9 @@ TARGET_EXPONENT = 1.15            # cost per step ~ N^e from 1e4 to 6.4e5
 TARGET_SPEEDUP = 1.7              # two threads against one, N >= 1e5
 TARGET_MEMORY = 2048.0            # peak resident bytes per particle at 6.4e5
 SPEEDUP_MIN_SIZE = 100000
+# The speed-up's own benchmark: both thread counts in one run, repetitions interleaved (--speedup).
+SPEEDUP_BENCHMARK = "BM_Step_AMG_Threads"
+SPEEDUP_FILTER = SPEEDUP_BENCHMARK + "/"
 
 
 def _entries(run: dict, stem: str) -> dict[int, list[dict]]:
@@ -416,6 +426,18 @@ def _entries(run: dict, stem: str) -> dict[int, list[dict]]:
         m = re.fullmatch(re.escape(stem) + r"/(\d+)", bench_name(b))
         if m:
             out.setdefault(int(m.group(1)), []).append(b)
+    return out
+
+
+def _thread_entries(run: dict) -> dict[int, dict[int, list[dict]]]:
+    """The iteration entries of SPEEDUP_BENCHMARK by size, then by OpenMP thread count."""
+    out: dict[int, dict[int, list[dict]]] = {}
+    for b in run.get("benchmarks", []):
+        if b.get("run_type", "iteration") != "iteration" or b.get("error_occurred"):
+            continue
+        m = re.match(re.escape(SPEEDUP_BENCHMARK) + r"/N:(\d+)/omp_threads:(\d+)(/|$)", b.get("run_name", b.get("name", "")))
+        if m:
+            out.setdefault(int(m.group(1)), {}).setdefault(int(m.group(2)), []).append(b)
     return out
 
 
@@ -467,8 +489,24 @@ def targets(runs: list[tuple[Path, dict]]) -> dict:
         mem = median([b.get("peak_rss_bytes_per_particle", float("nan")) for b in x[2][big]])
         out["memory_per_particle"] = {"value": mem, "bound": TARGET_MEMORY, "met": mem <= TARGET_MEMORY, "size": big,
                                       "run": x[0].name, "unit": "peak resident bytes per particle"}
+    # The speed-up: from the newest run of SPEEDUP_BENCHMARK (one and two threads in one run, their
+    # repetitions interleaved), else the newest two-thread run against the newest one-thread run
+    # of the same sizes (runs minutes apart: the machine's drift between them falls on the ratio).
+    paired = [(p, e) for p, r in runs if (e := _thread_entries(r))]
+    paired = [(p, {k: v for k, v in e.items() if k >= SPEEDUP_MIN_SIZE and 1 in v and 2 in v}) for p, e in paired]
+    paired = [(p, e) for p, e in paired if e]
     y = twos[-1] if twos else None
-    if y:
+    if paired:
+        p, e = paired[-1]
+        sp = {k: median([_seconds(b, "real_time") for b in v[1]]) / median([_seconds(b, "real_time") for b in v[2]])
+              for k, v in sorted(e.items())}
+        worst = min(sp.values())
+        out["two_thread_speedup"] = {"value": worst, "bound": TARGET_SPEEDUP, "met": worst >= TARGET_SPEEDUP,
+                                     "by_size": {str(k): v for k, v in sp.items()}, "runs": [p.name],
+                                     "repetitions": min(min(len(v[1]), len(v[2])) for v in e.values()),
+                                     "unit": "wall time one thread / two threads, medians of interleaved repetitions "
+                                             "in one run, the worst size >= 1e5"}
+    elif y:
         big_sizes = [k for k in y[2] if k >= SPEEDUP_MIN_SIZE]
         x = newest(ones, lambda e: all(k in e for k in big_sizes))
         if x and big_sizes:
@@ -505,6 +543,9 @@ def main(argv=None) -> int:
     ap.add_argument("--repetitions", type=int, default=DEFAULT_REPETITIONS, help=f"repetitions (default {DEFAULT_REPETITIONS})")
     ap.add_argument("--min-time", type=float, help="--benchmark_min_time in seconds per repetition")
     ap.add_argument("--threads", type=int, default=1, help="OMP_NUM_THREADS for the binary (default 1; 0: leave as is)")
+    ap.add_argument("--speedup", action="store_true",
+                    help=f"issue #8's two-thread speed-up: {SPEEDUP_BENCHMARK} (one and two threads, set by the benchmark "
+                         "itself), repetitions interleaved in random order")
     ap.add_argument("--baseline", type=Path, help="the run to compare with besides the previous one (default the oldest)")
     ap.add_argument("--threshold", type=float, default=THRESHOLD, help=f"smallest flagged slowdown of the median (default {THRESHOLD})")
     ap.add_argument("--alpha", type=float, default=ALPHA, help=f"significance level of the U test (default {ALPHA})")
@@ -519,7 +560,7 @@ def main(argv=None) -> int:
     if args.repetitions < MIN_REPETITIONS:
         print(f"track: WARNING: {args.repetitions} repetitions: the U test needs {MIN_REPETITIONS} or more, "
               "nothing can be flagged", file=sys.stderr)
-    flt = args.filter or (QUICK_FILTER if args.quick else None)
+    flt = args.filter or (QUICK_FILTER if args.quick else SPEEDUP_FILTER if args.speedup else None)
     min_time = args.min_time if args.min_time is not None else (QUICK_MIN_TIME if args.quick else None)
 
     history = load_history(args.history)
@@ -551,7 +592,7 @@ def main(argv=None) -> int:
             return 2
         with tempfile.TemporaryDirectory() as tmp:
             out = Path(tmp) / "run.json"
-            rc = run_binary(args.binary, out, args.repetitions, flt, min_time, args.threads or None)
+            rc = run_binary(args.binary, out, args.repetitions, flt, min_time, args.threads or None, interleave=args.speedup)
             if rc != 0 or not out.exists():
                 print(f"track: the benchmark binary failed (exit {rc})", file=sys.stderr)
                 return 2
@@ -567,7 +608,8 @@ def main(argv=None) -> int:
     meta = {"schema": SCHEMA, "date": when.strftime("%Y-%m-%dT%H:%M:%SZ"), **git,
             **compiler_info(args.binary), **built, "machine": mach,
             "threads": (args.threads or os.environ.get("OMP_NUM_THREADS")) if not args.from_json else None,
-            "options": {"quick": args.quick, "filter": flt, "repetitions": args.repetitions, "min_time_s": min_time},
+            "options": {"quick": args.quick, "filter": flt, "repetitions": args.repetitions, "min_time_s": min_time,
+                        "interleaved": args.speedup},
             "command": command}
     if args.from_json and gb.get("context", {}).get("host_name"):
         meta["machine"]["hostname"] = gb["context"]["host_name"]  # where it ran, as the output says

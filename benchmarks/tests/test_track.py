@@ -150,7 +150,50 @@ for a in "$@"; do case "$a" in --benchmark_out=*) cp {DATA / 'base.json'} "${{a#
             "--benchmark_min_time=0.2"} <= set(args)
     meta = track.load_history(tmp_path / "h")[0][1]["mpsvv"]
     assert meta["options"]["quick"] and meta["threads"] == 1 and meta["binary_built"]
+    # --speedup: the thread benchmark alone, its repetitions interleaved, recorded as such.
+    p = run_cli("--binary", fake, "--speedup", "--history", tmp_path / "hs", "--trends", tmp_path / "ts")
+    assert p.returncode == 0, p.stdout + p.stderr
+    threads, *args = log.read_text().split()
+    assert {"--benchmark_filter=BM_Step_AMG_Threads/", "--benchmark_enable_random_interleaving=true"} <= set(args)
+    assert track.load_history(tmp_path / "hs")[0][1]["mpsvv"]["options"]["interleaved"] is True
     # A binary that fails: exit 2, nothing recorded.
     fake.write_text("#!/bin/sh\nexit 3\n")
     assert run_cli("--binary", fake, "--history", tmp_path / "h2").returncode == 2
     assert not (tmp_path / "h2").exists() or not list((tmp_path / "h2").glob("*.json"))
+
+
+def _thread_run(times_ms):
+    """A recorded run of BM_Step_AMG_Threads: {(N, threads): [wall ms per repetition]}."""
+    bs = []
+    for (n, t), reps in times_ms.items():
+        name = f"BM_Step_AMG_Threads/N:{n}/omp_threads:{t}/iterations:20/real_time"
+        bs += [{"name": name, "run_name": name, "run_type": "iteration", "real_time": v, "cpu_time": v, "time_unit": "ms"}
+               for v in reps]
+    return {"benchmarks": bs, "mpsvv": {"threads": 1, "options": {"interleaved": True}}}
+
+
+def test_speedup_comes_from_the_interleaved_run_and_its_worst_size():
+    run = _thread_run({(160000, 1): [400, 420, 410], (160000, 2): [250, 240, 245],
+                       (640000, 1): [1800, 1900, 1850], (640000, 2): [1000, 980, 990]})
+    # A two-thread run of BM_Step_AMG that would give another figure is not used once an
+    # interleaved run exists.
+    old1 = {"benchmarks": [{"name": "BM_Step_AMG/160000/iterations:20", "run_type": "iteration", "real_time": 400.0,
+                            "cpu_time": 400.0, "time_unit": "ms", "particles": 1.6e5}], "mpsvv": {"threads": 1}}
+    old2 = {"benchmarks": [{"name": "BM_Step_AMG/160000/iterations:20", "run_type": "iteration", "real_time": 100.0,
+                            "cpu_time": 100.0, "time_unit": "ms", "particles": 1.6e5}], "mpsvv": {"threads": 2}}
+    t = track.targets([(Path("a.json"), old1), (Path("b.json"), old2), (Path("c.json"), run)])
+    sp = t["two_thread_speedup"]
+    assert sp["runs"] == ["c.json"]
+    assert sp["by_size"]["160000"] == pytest.approx(410 / 245)
+    assert sp["by_size"]["640000"] == pytest.approx(1850 / 990)
+    assert sp["value"] == pytest.approx(410 / 245) and sp["met"] is False  # 1.673 < 1.7
+    # Without it, the two runs minutes apart give the figure.
+    t = track.targets([(Path("a.json"), old1), (Path("b.json"), old2)])
+    assert t["two_thread_speedup"]["value"] == pytest.approx(4.0)
+
+
+def test_interleaved_runs_are_compared_only_with_each_other():
+    a = {"mpsvv": {"threads": 1, "options": {"min_time_s": None, "interleaved": True}}}
+    b = {"mpsvv": {"threads": 1, "options": {"min_time_s": None}}}
+    assert not track.comparable(a, b["mpsvv"]) and not track.comparable(b, a["mpsvv"])
+    assert track.comparable(a, a["mpsvv"]) and track.comparable(b, b["mpsvv"])

@@ -212,13 +212,14 @@ def cmd_collect(args) -> int:
 
 
 def cmd_benchmarks(args) -> int:
-    """The benchmarks and their tracking, one thread then two (issue #8's targets); the exit
-    status of track.py is recorded, not raised, so the report still runs."""
+    """The benchmarks and their tracking: every benchmark but the thread one on one thread, then
+    the two-thread speed-up (issue #8's targets; --speedup: one and two threads in one run, their
+    repetitions interleaved); the exit status of track.py is recorded, not raised, so the report
+    still runs."""
     codes = {}
-    for threads in (1, 2):
-        flt = [] if threads == 1 else ["--filter", "BM_Step_AMG/(160000|640000)/"]
-        codes[threads] = subprocess.call(["/usr/bin/python3", str(ROOT / "benchmarks" / "track.py"), "--binary", args.binary,
-                                          "--threads", str(threads), *flt])
+    track = ["/usr/bin/python3", str(ROOT / "benchmarks" / "track.py"), "--binary", args.binary]
+    codes[1] = subprocess.call([*track, "--threads", "1", "--filter", "-BM_Step_AMG_Threads"])
+    codes["speedup"] = subprocess.call([*track, "--speedup"])
     Path(args.out).write_text(json.dumps({"track_exit_codes": codes}, indent=1) + "\n")
     return 0
 
