@@ -249,7 +249,8 @@ void Simulation::predict(double dt) {
   const Index n = particles_.size();
   const Numerics& num = scene_.numerics;
   const double nu = scene_.fluid.kinematic_viscosity;
-  u_star_ = particles_.velocity;
+  u_star_.resize(n);
+  x_start_.resize(n);
   const OperatorSupport lap = support_of(Kernel(num.kernel, num.re_laplacian * num.l0), constants_.laplacian_ref,
                                          particles_.position, verlet_.list(), skip_);
   const Vec2 g = scene_.gravity;
@@ -258,7 +259,10 @@ void Simulation::predict(double dt) {
     LaplacianScheme::Coefficients scratch;
 #pragma omp for schedule(dynamic, detail::kParticleChunk)
     for (Index i = 0; i < n; ++i) {
-      if (particles_.kind[i] != Kind::fluid) continue;
+      if (particles_.kind[i] != Kind::fluid) {
+        u_star_[i] = particles_.velocity[i];
+        continue;
+      }
       Vec2 accel = g;
       if (nu > 0.0) accel += nu * laplacian(*laplacian_, lap, i, std::span<const Vec2>(particles_.velocity), scratch);
       u_star_[i] = particles_.velocity[i] + dt * accel;
@@ -268,6 +272,7 @@ void Simulation::predict(double dt) {
   double moved2 = 0.0;
 #pragma omp parallel for schedule(dynamic, detail::kParticleChunk) reduction(max : moved2)
   for (Index i = 0; i < n; ++i) {
+    x_start_[i] = particles_.position[i];
     if (particles_.kind[i] != Kind::fluid && particles_.kind[i] != Kind::inflow) continue;
     const Vec2 dx = dt * u_star_[i];
     particles_.position[i] += dx;
@@ -290,10 +295,11 @@ void Simulation::collide(double dt, double moved) {
   // the distances (1e-16), so no pair the visit would have taken is skipped.
   const double reach = (d_col + 2.0 * moved) * (1.0 + 1e-9);
   std::vector<Vec2>& du = velocity_change_;
-  du.assign(n, Vec2::Zero());
+  du.resize(n);
   long count = 0;
 #pragma omp parallel for schedule(dynamic, detail::kParticleChunk) reduction(+ : count)
   for (Index i = 0; i < n; ++i) {
+    du[i] = Vec2::Zero();
     if (particles_.kind[i] != Kind::fluid || nearest_[i] > reach * reach) continue;
     for (const Index j : verlet_.list().of(i)) {
       if (particles_.kind[j] == Kind::dummy) continue;
@@ -398,8 +404,8 @@ void Simulation::detect_free_surface() {
   const OperatorSupport dens = support_of(Kernel(num.kernel, num.re_density * num.l0), constants_.density_ref,
                                           particles_.position, verlet_.list(), {}, &pairs_);
   mps::number_density(dens, n_star_);
-  free_surface_.assign(n, 0);
-  unknown_.assign(n, 0);
+  free_surface_.resize(n);
+  unknown_.resize(n);
   const double beta = num.free_surface.beta;
   const double n0 = constants_.density_ref.n0;
   const double flat_wall = num.walls == WallTreatment::one_row ? constants_.wall_density_ref : n0;
@@ -408,7 +414,10 @@ void Simulation::detect_free_surface() {
 #pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index i = 0; i < n; ++i) {
     const Kind k = particles_.kind[i];
-    if (skip_[i]) continue;  // dummy rows, inflow layers behind the section
+    if (skip_[i]) {  // dummy rows, inflow layers behind the section
+      free_surface_[i] = unknown_[i] = 0;
+      continue;
+    }
     // Fluid (and the inflow layer on the section): eq. 11. Wall: eq. 10, scaled to the particle's own submerged reference (above).
     const double threshold = k == Kind::wall ? num.free_surface.wall_beta_factor * beta * n0 * wall_reference_[i] / flat_wall
                                              : beta * n0;
@@ -437,14 +446,17 @@ void Simulation::solve_pressure(double dt) {
   const Index n = particles_.size();
   const Numerics& num = scene_.numerics;
   auto t0 = Clock::now();
-  source_values_.assign(n, 0.0);
+  source_values_.resize(n);
   const OperatorSupport grad = support_of(Kernel(num.kernel, num.re_gradient * num.l0), constants_.gradient_ref,
                                           particles_.position, verlet_.list(), skip_, &pairs_);
   const bool need_div = source_->needs_divergence();
   const double rho = scene_.fluid.density;
 #pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index i = 0; i < n; ++i) {
-    if (!unknown_[i]) continue;
+    if (!unknown_[i]) {
+      source_values_[i] = 0.0;
+      continue;
+    }
     SourceInputs in;
     in.density = rho;
     in.dt = dt;
@@ -526,11 +538,15 @@ void Simulation::solve_pressure(double dt) {
       << ", " << ppe_.unknowns << " unknowns, t = " << time_ << " s, step " << steps_ << ")";
     throw BlowUp(BlowUp::Mode::solver, s.str());
   }
-  std::fill(particles_.pressure.begin(), particles_.pressure.end(), 0.0);
+  // Every particle has a row (PpeRows::every_particle), which writes its pressure.
+  if (m != n) std::fill(particles_.pressure.begin(), particles_.pressure.end(), 0.0);
 #pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index r = 0; r < m; ++r) {
     const Index i = ppe_.particle_of[r];
-    if (!unknown_[i]) continue;  // Dirichlet and outside the PPE: p = 0 exactly
+    if (!unknown_[i]) {  // Dirichlet and outside the PPE: p = 0 exactly
+      particles_.pressure[i] = 0.0;
+      continue;
+    }
     const double v = p[r];
     particles_.pressure[i] = num.clamp_negative_pressure ? std::max(0.0, v) : v;
   }
@@ -545,10 +561,13 @@ void Simulation::correct(double dt) {
                                           particles_.position, verlet_.list(), skip_, &pairs_);
   const double scale = dt / scene_.fluid.density;
   std::vector<Vec2>& du = velocity_change_;
-  du.assign(n, Vec2::Zero());
+  du.resize(n);
 #pragma omp parallel for schedule(dynamic, detail::kParticleChunk)
   for (Index i = 0; i < n; ++i) {
-    if (particles_.kind[i] != Kind::fluid) continue;
+    if (particles_.kind[i] != Kind::fluid) {
+      du[i] = Vec2::Zero();
+      continue;
+    }
     du[i] = -scale * gradient_->gradient(grad, i, particles_.pressure);
   }
   double u_max = 0.0;
@@ -654,7 +673,6 @@ const StepReport& Simulation::step() {
 
   const double dt = next_dt();
   last_.dt = dt;
-  x_start_ = particles_.position;
 
   t0 = Clock::now();
   predict(dt);
