@@ -80,6 +80,9 @@ def main(argv=None):
     res["parameters"].update(points=len(scenes))
     for scene in scenes:
         code, rec, rows, first_line = run(a.mps, scene, os.path.join(work, scene))
+        for key in ("git_revision", "compiler"):  # the solver's provenance, from its run.json
+            if res[key] == "unknown":
+                res[key] = rec.get(key, "unknown")
         res.setdefault("runs", {})[scene] = {"exit": code, "status": rec.get("status"), "message": rec.get("message", ""),
                                              "steps": rec.get("steps"), "wall_time_s": rec.get("wall_time_s"),
                                              "particles": rec.get("particles"), "ppe": rec.get("ppe")}
