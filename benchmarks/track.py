@@ -492,30 +492,30 @@ def targets(runs: list[tuple[Path, dict]]) -> dict:
     # The speed-up: from the newest run of SPEEDUP_BENCHMARK (one and two threads in one run, their
     # repetitions interleaved), else the newest two-thread run against the newest one-thread run
     # of the same sizes (runs minutes apart: the machine's drift between them falls on the ratio).
-    paired = [(p, e) for p, r in runs if (e := _thread_entries(r))]
-    paired = [(p, {k: v for k, v in e.items() if k >= SPEEDUP_MIN_SIZE and 1 in v and 2 in v}) for p, e in paired]
+    def wall(entries):
+        return median([_seconds(b, "real_time") for b in entries])
+
+    def speedup(pairs: dict, runs_used: list[str], unit: str, **extra):
+        """pairs: size -> (one-thread entries, two-thread entries)."""
+        sp = {k: wall(one) / wall(two) for k, (one, two) in sorted(pairs.items())}
+        worst = min(sp.values())
+        out["two_thread_speedup"] = {"value": worst, "bound": TARGET_SPEEDUP, "met": worst >= TARGET_SPEEDUP,
+                                     "by_size": {str(k): v for k, v in sp.items()}, "runs": runs_used, **extra,
+                                     "unit": f"wall time one thread / two threads, {unit}the worst size >= 1e5"}
+
+    paired = [(p, {k: (v[1], v[2]) for k, v in _thread_entries(r).items() if k >= SPEEDUP_MIN_SIZE and 1 in v and 2 in v})
+              for p, r in runs]
     paired = [(p, e) for p, e in paired if e]
     y = twos[-1] if twos else None
     if paired:
         p, e = paired[-1]
-        sp = {k: median([_seconds(b, "real_time") for b in v[1]]) / median([_seconds(b, "real_time") for b in v[2]])
-              for k, v in sorted(e.items())}
-        worst = min(sp.values())
-        out["two_thread_speedup"] = {"value": worst, "bound": TARGET_SPEEDUP, "met": worst >= TARGET_SPEEDUP,
-                                     "by_size": {str(k): v for k, v in sp.items()}, "runs": [p.name],
-                                     "repetitions": min(min(len(v[1]), len(v[2])) for v in e.values()),
-                                     "unit": "wall time one thread / two threads, medians of interleaved repetitions "
-                                             "in one run, the worst size >= 1e5"}
+        speedup(e, [p.name], "medians of interleaved repetitions in one run, ",
+                repetitions=min(min(len(one), len(two)) for one, two in e.values()))
     elif y:
         big_sizes = [k for k in y[2] if k >= SPEEDUP_MIN_SIZE]
         x = newest(ones, lambda e: all(k in e for k in big_sizes))
         if x and big_sizes:
-            sp = {k: median([_seconds(b, "real_time") for b in x[2][k]]) / median([_seconds(b, "real_time") for b in y[2][k]])
-                  for k in sorted(big_sizes)}
-            worst = min(sp.values())
-            out["two_thread_speedup"] = {"value": worst, "bound": TARGET_SPEEDUP, "met": worst >= TARGET_SPEEDUP,
-                                         "by_size": {str(k): v for k, v in sp.items()}, "runs": [x[0].name, y[0].name],
-                                         "unit": "wall time one thread / two threads, the worst size >= 1e5"}
+            speedup({k: (x[2][k], y[2][k]) for k in big_sizes}, [x[0].name, y[0].name], "")
     return out
 
 

@@ -268,7 +268,8 @@ void Simulation::predict(double dt) {
       u_star_[i] = particles_.velocity[i] + dt * accel;
     }
   }
-  // Per-particle work and a maximum (exact in any order): the same for every thread count.
+  // Per-particle work and a maximum (exact in any order): the same for every thread count. The
+  // step-start positions, which the wall-crossing check reads, are kept as the particles move.
   double moved2 = 0.0;
 #pragma omp parallel for schedule(dynamic, detail::kParticleChunk) reduction(max : moved2)
   for (Index i = 0; i < n; ++i) {
